@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs the Debian packages mdnpg needs, non-interactively and idempotently: packages that
+# are already installed are not touched, and apt-get runs only when something is missing.
+set -euo pipefail
+pkgs=(cmake g++ make python3 libeigen3-dev libboost-dev libspectra-dev nlohmann-json3-dev
+      libcli11-dev libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev gnuplot-nox)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo_cmd=()
+  [[ $(id -u) -ne 0 ]] && sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi

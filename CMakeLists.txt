@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(mdnpg VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Exact-model verification of decentralized natural policy gradient (MDNPG)")
+
+option(MDNPG_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(MDNPG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MDNPG_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(MDNPG_BUILD_BENCHMARKS "Build the benchmarks (needs libbenchmark-dev)" ${PROJECT_IS_TOP_LEVEL})
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Dependencies: Debian packages only, found through their config files; nothing is downloaded.
+# A missing one stops here with CMake's "could not find ..." naming the package; .ci/setup.sh
+# installs all of them.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(spectra 1.0 CONFIG REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 2.1 CONFIG REQUIRED)
+
+include(cmake/mdnpg_targets.cmake)
+
+add_subdirectory(tabular)
+add_subdirectory(lib)
+add_subdirectory(proofs_checks)
+add_subdirectory(verify)
+add_subdirectory(reports)
+
+if(MDNPG_BUILD_TESTS)
+  find_package(GTest 1.12 REQUIRED)
+  find_package(rapidcheck CONFIG REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(MDNPG_BUILD_BENCHMARKS)
+  find_package(benchmark CONFIG)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "Google Benchmark not found: benchmarks are not built (apt-get install libbenchmark-dev)")
+  endif()
+endif()

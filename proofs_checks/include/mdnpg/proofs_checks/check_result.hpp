@@ -1,0 +1,44 @@
+// The result of checking one statement of the paper on one instance, and the comparison
+// helpers every check uses (modelled on Boost.Math's check_le): an identity is compared to a
+// tolerance derived from the size of its terms; an inequality reports lhs, rhs, slack and ratio.
+// Checks of individual lemmas (issue 5) build on these; no check prints or uses gtest.
+#pragma once
+
+#include <string>
+
+namespace mdnpg::proofs_checks {
+
+/// The kinds of statement (CHECKLIST §0.5).
+enum class CheckKind { Identity, PathwiseInequality, ConditionalInequality, MonteCarloInequality, Arithmetic };
+/// Holds: within tolerance with room; Tight: holds with ratio >= 1 - 1e-6 (inequalities);
+/// Vacuous: holds but the bound is >= 1e3 times the quantity; Fails: violated beyond tolerance;
+/// NotApplicable: a hypothesis of the statement is false for this instance.
+enum class Verdict { Holds, Tight, Vacuous, Fails, NotApplicable };
+
+const char* to_string(CheckKind k);
+const char* to_string(Verdict v);
+
+struct CheckResult {
+  std::string label;      ///< the paper's LaTeX label, e.g. "eqErrorX"
+  std::string equation;   ///< the statement in plain text
+  CheckKind kind = CheckKind::Identity;
+  double lhs = 0, rhs = 0;
+  double slack = 0;       ///< rhs - lhs (inequalities) or -|lhs - rhs| (identities)
+  double ratio = 0;       ///< lhs / rhs
+  double tolerance = 0;   ///< the derived tolerance the verdict used
+  Verdict verdict = Verdict::NotApplicable;
+  std::string witness;    ///< instance description, small enough to rerun
+  bool passed() const { return verdict != Verdict::Fails; }
+};
+
+/// |lhs - rhs| <= tolerance, with tolerance = c * m * u * scale supplied by the caller
+/// (derived from the number of rounded operations m and the size `scale` of the terms).
+CheckResult check_identity(std::string label, std::string equation, double lhs, double rhs, double tolerance,
+                           std::string witness);
+/// lhs <= rhs + tolerance (CHECKLIST §0.5 [PATH]: tolerance = 1e-12 |rhs| + 1e-14 by default
+/// when the caller passes a negative tolerance). Verdict Tight when lhs/rhs >= 1 - 1e-6 and
+/// Vacuous when rhs >= 1e3 lhs > 0.
+CheckResult check_le(std::string label, std::string equation, double lhs, double rhs, double tolerance,
+                     std::string witness);
+
+}  // namespace mdnpg::proofs_checks

@@ -1,0 +1,30 @@
+# One test executable per component (gtest_discover_tests), labelled for ctest selection:
+# unit, property, cli.
+include(GoogleTest)
+
+# mdnpg_add_test(<name> SOURCES ... DEPS ... LABELS ...)
+function(mdnpg_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} rapidcheck rapidcheck_gtest GTest::gtest GTest::gtest_main
+                        mdnpg_warnings mdnpg_sanitize)
+  target_compile_definitions(${name} PRIVATE
+    MDNPG_REFERENCE_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/reference")
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB TABULAR_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tabular/*_test.cpp)
+mdnpg_add_test(tabular_tests SOURCES ${TABULAR_TESTS} DEPS mdnpg::tabular LABELS unit)
+
+file(GLOB LIB_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*_test.cpp)
+if(LIB_TESTS)
+  mdnpg_add_test(lib_tests SOURCES ${LIB_TESTS} DEPS mdnpg::core LABELS unit)
+endif()
+
+file(GLOB PROPERTY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/properties/*_test.cpp)
+if(PROPERTY_TESTS)
+  mdnpg_add_test(property_tests SOURCES ${PROPERTY_TESTS} DEPS mdnpg::core mdnpg::tabular LABELS property)
+endif()
+
+add_subdirectory(cli)

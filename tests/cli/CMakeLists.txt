@@ -1,0 +1,11 @@
+# Command-line tests: each tests/cli/test_*.py (Python standard library only) runs the built
+# program as `python3 test_X.py <path to mdnpg> <reference data dir>` and exits non-zero on
+# failure, printing "N passed, M failed".
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+foreach(t ${CLI_TESTS})
+  get_filename_component(name ${t} NAME_WE)
+  add_test(NAME cli.${name}
+           COMMAND ${Python3_EXECUTABLE} ${t} $<TARGET_FILE:mdnpg> ${PROJECT_SOURCE_DIR}/../shared/data/reference)
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 600)
+endforeach()

@@ -1,0 +1,34 @@
+// The mdnpg command line: one file per subcommand (verify/cli/cmd_<name>.cpp), each exposing
+// `Command make_<name>_command()`. Every subcommand parses its own options with CLI11 (so each
+// has --help), validates them, computes, and only then writes: nothing is written on error.
+// Exit codes (pinned, ../shared/DESIGN.md): 0 success, 2 invalid input or usage (the message on
+// stderr names the file, field, index, value and constraint), 1 internal error.
+#pragma once
+
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace mdnpg::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInternal = 1;
+inline constexpr int kExitInvalid = 2;
+
+struct Command {
+  std::string name;
+  std::string summary;
+  /// args excludes the program and subcommand names. Throws InvalidInput / CLI::Error for bad
+  /// input (mapped to 2 by main), anything else for internal errors (1).
+  std::function<int(const std::vector<std::string>& args, std::ostream& out, std::ostream& err)> run;
+};
+
+Command make_exact_command();
+Command make_graph_command();
+
+/// Writes `text` to `path` atomically (temporary file in the same folder, then rename), so a
+/// failed run never leaves a partial file. Throws InvalidInput naming the path on failure.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace mdnpg::cli
