@@ -35,7 +35,7 @@ json parse_json(const std::string& text, const std::string& source) {
     throw InvalidInput(source, "not valid JSON at line " + std::to_string(line) + ", column " + std::to_string(col) +
                                    " (" + e.what() + ")");
   } catch (const json::exception& e) {  // e.g. out_of_range 406: a number that overflows a double
-    throw InvalidInput(source, std::string("not a valid model file (") + e.what() + ")");
+    throw InvalidInput(source, std::string("not a valid JSON file (") + e.what() + ")");
   }
 }
 
@@ -83,7 +83,7 @@ int size_field(const json& root, const char* key, const std::string& source) {
 
 std::string read_text_file(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw InvalidInput(path, "file", "", path, "an existing, readable file");
+  if (!f) throw InvalidInput(path, "file", "", "cannot be opened", "an existing, readable file");
   std::ostringstream os;
   os << f.rdbuf();
   return os.str();

@@ -166,6 +166,13 @@ def softmax(row):
     return [x / z for x in e]
 
 
+def _exp_or_inf(x):
+    try:
+        return math.exp(x)
+    except OverflowError:
+        return math.inf
+
+
 def score(pi, s, a, S, A):
     """psi(s,a) = grad_theta log pi(a|s) = e_s (x) (e_a - pi_s), as a dense vector of length S*A
     with index s*A + a'."""
@@ -205,17 +212,21 @@ def exact_by_enumeration(model, theta, theta_other=None, baseline=0.0, max_traje
     dist_terms = [[[] for _ in range(S)] for _ in range(H)]
     visit_terms = [[[] for _ in range(A)] for _ in range(S)]   # for E[(1/H) #visits of (s,a)]
     omega_terms, omega2_terms = [], []
-    kept = []   # (p, R, sum_h psi) of every trajectory with p > 0
+    kept = []   # (p, R, sum_h psi) of every trajectory with env(tau) > 0
 
     for tau in _trajectories(model):
         states, actions = tau[0::2], tau[1::2]
         # p(tau|theta) = rho0(s^0) prod_h pi(a^h|s^h) P(s^{h+1}|s^h,a^h)      (dist of tau)
-        p = model.rho0[states[0]]
+        #             = env(tau) * exp(sum_h log pi(a^h|s^h)).
+        env = model.rho0[states[0]]
         for h in range(H):
-            s, a, t = states[h], actions[h], states[h + 1]
-            p *= pi[s][a] * model.P[s][a][t]
-        if p == 0.0:
-            continue   # contributes nothing to any expectation below
+            env *= model.P[states[h]][actions[h]][states[h + 1]]
+        if env == 0.0:
+            continue   # impossible under every policy: contributes nothing below
+        log_pi_tau = math.fsum(logpi[states[h]][actions[h]] for h in range(H))
+        # p may underflow to 0 for huge logits; then its terms below are negligible, except
+        # for the importance weight, which is therefore computed from env and logs only.
+        p = env * math.exp(log_pi_tau)
         # Discounted return R(tau) = sum_{h<H} gamma^h r(s^h, a^h, s^{h+1}); 0.0**0 == 1.0.
         R = math.fsum(g ** h * model.r[states[h]][actions[h]][states[h + 1]] for h in range(H))
         # Sum of the scores sum_h psi(s^h, a^h).
@@ -229,11 +240,13 @@ def exact_by_enumeration(model, theta, theta_other=None, baseline=0.0, max_traje
             dist_terms[h][states[h]].append(p)
             visit_terms[states[h]][actions[h]].append(p / H)
         if theta_other is not None:
-            # omega(tau) = p(tau|theta_other)/p(tau|theta) = prod_h pi_other/pi   (log space)
+            # omega(tau) = p(tau|theta_other)/p(tau|theta) = prod_h pi_other/pi, so
+            # p omega = env exp(sum_h log pi_other) and p omega^2 = env exp(log p_pi + 2 log omega),
+            # in log space (an overflow gives inf: the moment is then not representable).
             log_omega = math.fsum(logpi_o[states[h]][actions[h]] - logpi[states[h]][actions[h]]
                                   for h in range(H))
-            omega_terms.append(p * math.exp(log_omega))
-            omega2_terms.append(p * math.exp(2.0 * log_omega))
+            omega_terms.append(env * math.exp(log_pi_tau + log_omega))
+            omega2_terms.append(env * _exp_or_inf(log_pi_tau + 2.0 * log_omega))
         kept.append((p, R, Ssum))
 
     value = math.fsum(value_terms)
@@ -412,10 +425,13 @@ def exact_by_recursion(model, theta, theta_other=None, baseline=0.0):
         for h in range(H):
             nxt = [0.0] * S
             for s in range(S):
+                if m[s] == 0.0:
+                    continue   # unreachable state (avoid 0 * inf)
                 for a in range(A):
-                    w = m[s] * math.exp(2.0 * logpi_o[s][a] - logpi[s][a])
+                    w = m[s] * _exp_or_inf(2.0 * logpi_o[s][a] - logpi[s][a])
                     for t in range(S):
-                        nxt[t] += w * model.P[s][a][t]
+                        if model.P[s][a][t] != 0.0:   # structural zero: no term (avoid inf * 0)
+                            nxt[t] += w * model.P[s][a][t]
             m = nxt
         out["importance_weight_second_moment"] = math.fsum(m)
     return out
@@ -547,7 +563,25 @@ def self_test(seeds=range(40), tol=1e-11, verbose=True):
         for bad in compare_results(es, ea, 1e-12):
             check(False, "seed %d not shift invariant: %r" % (seed, bad))
         check(True, "")
-    # (8) a hand-computed case: 1 state, 2 actions, H = 2, gamma = 1/2, r(a) = (1, 0), theta = 0.
+    # (8) extreme logits: pi(a|s) ~ e^-700 (p(tau) subnormal or 0 in a naive product) must not
+    # lose the importance weight.  H = 1: E[omega^2] = sum_s rho0(s) sum_a pi_o^2/pi ~ e^700/8,
+    # finite, by both routes.  H = 3 (up to 3 visits: ~e^2100) or pi ~ e^-1000 (underflow): the
+    # moment overflows, reported as inf by both routes.
+    for big, horizon, finite in ((700.0, 1, True), (700.0, 3, False), (1000.0, 2, False)):
+        m2 = load_model({"num_states": 2, "num_actions": 2,
+                         "transitions": [[[0.5, 0.5], [0.25, 0.75]], [[1.0, 0.0], [0.0, 1.0]]],
+                         "rewards": [[1.0, -1.0], [0.5, 0.0]], "initial_distribution": [0.5, 0.5],
+                         "gamma": 0.9, "horizon": horizon})
+        th2, tho2 = [[0.0, big], [0.0, 0.3]], [[0.0, 0.0], [0.0, 0.0]]
+        wa = exact_by_enumeration(m2, th2, tho2)["importance_weight_second_moment"]
+        wb = exact_by_recursion(m2, th2, tho2)["importance_weight_second_moment"]
+        if finite:
+            check(math.isfinite(wa) and wa > 1e300 and mollified_rel_err(wb, wa) <= 1e-12,
+                  "logit %g H %d: E[omega^2] enumeration %r recursion %r" % (big, horizon, wa, wb))
+        else:
+            check(wa == math.inf and wb == math.inf,
+                  "logit %g H %d: E[omega^2] enumeration %r recursion %r (expected inf)" % (big, horizon, wa, wb))
+    # (9) a hand-computed case: 1 state, 2 actions, H = 2, gamma = 1/2, r(a) = (1, 0), theta = 0.
     # V = 1/2 + 1/2 * 1/2 = 3/4; dV/dtheta_0 = -dV/dtheta_1 = (1 + gamma) * 1/4 = 3/8.
     m1 = load_model({"num_states": 1, "num_actions": 2, "transitions": [[[1.0], [1.0]]],
                      "rewards": [[1.0, 0.0]], "initial_distribution": [1.0],
@@ -563,6 +597,7 @@ def self_test(seeds=range(40), tol=1e-11, verbose=True):
 
 
 if __name__ == "__main__":
+    sys.dont_write_bytecode = True
     if len(sys.argv) > 1 and sys.argv[1] == "--self-test":
         p, f = self_test()
         print("%d passed, %d failed" % (p, f))

@@ -259,6 +259,18 @@ Command make_exact_command() {
     if (o.precision == "double") r = compute<double>(m, theta, op, o);
     else if (o.precision == "long-double") r = compute<long double>(m, theta, op, o);
     else r = compute<Quad>(m, theta, op, o);
+    // Every reported number must be finite: a quantity that overflows double (e.g. E[omega^2]
+    // for logits of several hundred) is an error, never a silent JSON null.
+    const auto finite = [](const char* key, double x) {
+      if (!std::isfinite(x))
+        throw InvalidInput("exact", key, "", format_value(x),
+                           "a finite double (the exact quantity overflows double range for this model and theta)");
+    };
+    finite("value", r.value);
+    for (double x : r.gradient) finite("gradient", x);
+    for (double x : r.fisher_dense) finite("fisher", x);
+    if (r.has_variance) finite("reinforce_variance", r.variance), finite("reinforce_second_moment", r.second_moment);
+    if (r.has_other) finite("importance_weight_second_moment", r.iw2), finite("trajectory_kl", r.kl);
     std::string model_text;
     if (!o.write_model.empty()) model_text = write_mdp_json(m);
     std::ostringstream text;
