@@ -139,6 +139,44 @@ class Enumerator {
 
 }  // namespace
 
+void for_each_trajectory(const TabularMdp& mdp, const SoftmaxPolicy<double>& policy,
+                         const std::function<void(const TrajectoryVisit&)>& f, long long max_trajectories) {
+  if (policy.num_states() != mdp.num_states() || policy.num_actions() != mdp.num_actions())
+    throw InvalidInput("enumeration", "policy", "", policy.parametrization().describe(), "the model's S and A");
+  const int S = mdp.num_states(), A = mdp.num_actions(), H = mdp.horizon();
+  std::vector<double> pi(uz(S) * uz(A));
+  for (int s = 0; s < S; ++s) policy.probabilities(s, pi.data() + uz(s) * uz(A));
+  std::vector<int> states(uz(H) + 1), actions(uz(H));
+  std::vector<double> rewards(uz(H));
+  long long count = 0;
+  std::function<void(int, double)> rec = [&](int h, double prob) {
+    if (h == H) {
+      if (++count > max_trajectories)
+        throw InvalidInput("enumeration", "trajectories", "", "> " + std::to_string(max_trajectories),
+                           "at most max_trajectories (the model is too large to enumerate)");
+      f(TrajectoryVisit{prob, states, actions, rewards});
+      return;
+    }
+    const int s = states[uz(h)];
+    for (int a = 0; a < A; ++a) {
+      const double pa = pi[uz(s) * uz(A) + uz(a)];
+      if (pa == 0.0) continue;
+      actions[uz(h)] = a;
+      for (auto k = mdp.row_begin(s, a); k < mdp.row_end(s, a); ++k) {
+        states[uz(h) + 1] = mdp.next_state(k);
+        rewards[uz(h)] = mdp.reward(k);
+        rec(h + 1, prob * pa * mdp.probability(k));
+      }
+    }
+  };
+  for (int s = 0; s < S; ++s) {
+    const double p0 = mdp.initial_distribution()[uz(s)];
+    if (p0 == 0.0) continue;
+    states[0] = s;
+    rec(0, p0);
+  }
+}
+
 long long trajectory_count_bound(const TabularMdp& mdp) {
   long double c = mdp.num_states();
   for (int h = 0; h < mdp.horizon(); ++h) c *= static_cast<long double>(mdp.num_states()) * mdp.num_actions();

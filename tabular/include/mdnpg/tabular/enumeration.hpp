@@ -4,6 +4,8 @@
 // validate them. There are (S A)^H S trajectories; zero-probability branches are pruned.
 #pragma once
 
+#include <functional>
+#include <span>
 #include <vector>
 
 #include "mdnpg/tabular/mdp.hpp"
@@ -41,6 +43,21 @@ template <class T>
 EnumeratedQuantities<T> enumerate_trajectories(const TabularMdp& mdp, const SoftmaxPolicy<T>& policy,
                                                const EnumerationRequest& request = {},
                                                const SoftmaxPolicy<T>* other = nullptr);
+
+/// One trajectory of positive probability, as visited by for_each_trajectory.
+struct TrajectoryVisit {
+  double probability;                ///< p(tau | theta) (eq. `dist of tau`)
+  std::span<const int> states;       ///< s^0..s^H
+  std::span<const int> actions;      ///< a^0..a^{H-1}
+  std::span<const double> rewards;   ///< r^0..r^{H-1}
+};
+/// Calls f on every trajectory of positive probability under `policy` (depth-first, in
+/// lexicographic order of (s^0, a^0, s^1, ...)): exact expectations of any trajectory functional,
+/// e.g. of the sampled estimators of lib/, are sum_tau p(tau) f(tau). Throws InvalidInput after
+/// `max_trajectories`.
+void for_each_trajectory(const TabularMdp& mdp, const SoftmaxPolicy<double>& policy,
+                         const std::function<void(const TrajectoryVisit&)>& f,
+                         long long max_trajectories = 20'000'000);
 
 /// Number of trajectories (S A)^H S, saturating at the max of long long.
 long long trajectory_count_bound(const TabularMdp& mdp);

@@ -1,0 +1,40 @@
+// The stochastic estimators the paper analyses (§2.1.2): REINFORCE with a constant baseline
+// (eq. `eq: grad2`), the importance weight (eq. `eq important sampling`, in log space), and
+// the momentum estimator (eq. `eq: momentum`, as written for PG after eq. `eq important sampling`).
+// Their exact counterparts are tabular::reinforce_moments and tabular::importance_weight_moment.
+#pragma once
+
+#include <vector>
+
+#include "mdnpg/core/sampling.hpp"
+#include "mdnpg/tabular/policy.hpp"
+
+namespace mdnpg::core {
+
+/// g(tau | theta) = [sum_{h<H} grad log pi_theta(a^h|s^h)] (sum_h gamma^h r^h - b)   (eq. `eq: grad2`).
+/// Sampled counterpart of tabular::policy_gradient; length d.
+std::vector<double> reinforce_gradient(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy,
+                                       double gamma, double baseline);
+
+/// log omega(tau | theta_old, theta_new) = sum_h [log pi_old(a^h|s^h) - log pi_new(a^h|s^h)],
+/// i.e. omega = p(tau|theta_old) / p(tau|theta_new), the paper's omega(tau | theta^{t-1}, theta^t)
+/// for tau sampled under theta_new = theta^t.
+double log_importance_weight(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& theta_old,
+                             const tabular::SoftmaxPolicy<double>& theta_new);
+
+/// Optional clipping of omega as the paper's released code does (default off, and recorded):
+/// omega -> min(omega, clip) when clip > 0.
+struct ImportanceWeightOptions {
+  double clip = 0.0;  ///< 0 = no clipping (Algorithm 1 as analysed)
+};
+
+/// The momentum estimator of agent i (after eq. `eq important sampling`):
+///   v^t = beta g(tau^t|theta^t) + (1 - beta)(v^{t-1} + g(tau^t|theta^t) - omega g(tau^t|theta^{t-1})),
+/// with tau^t ~ p(.|theta^t) and omega = omega(tau^t | theta^{t-1}, theta^t).
+/// Returns v^t; `omega_out`, if given, receives the omega used (after clipping).
+std::vector<double> momentum_estimate(const Trajectory& tau, const std::vector<double>& v_prev,
+                                      const tabular::SoftmaxPolicy<double>& theta_prev,
+                                      const tabular::SoftmaxPolicy<double>& theta, double gamma, double baseline,
+                                      double beta, const ImportanceWeightOptions& iw = {}, double* omega_out = nullptr);
+
+}  // namespace mdnpg::core

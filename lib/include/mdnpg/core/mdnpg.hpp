@@ -1,0 +1,94 @@
+// MDNPG, Algorithm `alg: moentum pg`, with the index convention of CHECKLIST §0.1 (theta^1
+// computed explicitly during initialisation), in both settings of the paper: each agent i
+// samples its own MDP (multi-task: P_i, r_i; collaborative: the joint dynamics with reward r_i)
+// with its own copy theta_i of the shared parametrisation (tabular or product softmax).
+//
+// State after iteration t (t = 0..T): (theta^t, v^t, y^{t+1}, d^t = H^t y^{t+1}).
+//   init:  theta_i^0 = theta0, v_i^0 = (1/B) sum_b g_i(tau_{i,b}^0 | theta^0), y^1 = W v^0,
+//          d^0 = H^0 y^1, theta^1 = W (theta^0 + eta d^0)
+//   step:  tau_i^{t+1} ~ p_i(.|theta_i^{t+1}),
+//          v_i^{t+1} = beta g_i(tau|theta_i^{t+1}) + (1-beta)(v_i^t + g_i(tau|theta_i^{t+1}) - omega g_i(tau|theta_i^t)),
+//          y^{t+2} = W (y^{t+1} + v^{t+1} - v^t), d^{t+1} = H^{t+1} y^{t+2}, theta^{t+2} = W (theta^{t+1} + eta d^{t+1}).
+// The same loop gives the baselines that share its structure: MDPGT (H = I), single-agent
+// momentum NPG / PG (n = 1), and exact-gradient decentralized NPG / gradient tracking and a
+// controlled-noise mode (v_i = grad V_i + noise of covariance sigma^2 I) via `GradientSource`.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mdnpg/core/communicator.hpp"
+#include "mdnpg/core/estimators.hpp"
+#include "mdnpg/core/preconditioner.hpp"
+#include "mdnpg/tabular/mdp.hpp"
+#include "mdnpg/tabular/policy.hpp"
+
+namespace mdnpg::core {
+
+/// What the agents see: agent i samples mdps[i]; all share one parametrisation.
+struct AgentModels {
+  std::vector<tabular::TabularMdp> mdps;
+  std::shared_ptr<const tabular::SoftmaxParametrization> parametrization;
+};
+
+enum class GradientSource {
+  Reinforce,      ///< the paper's stochastic estimators (momentum + importance weight)
+  Exact,          ///< v_i^t = grad V_i(theta_i^t) exactly (exact gradient tracking / decentralized NPG)
+  ExactPlusNoise  ///< v_i^t = grad V_i(theta_i^t) + sigma xi, xi ~ N(0, I) (controlled noise)
+};
+
+struct MdnpgOptions {
+  double step_size = 0.05;  ///< eta; the released code rescales to a KL radius instead (NOTATION.md)
+  double momentum = 0.2;    ///< beta; the released code's 0.2 (reference README)
+  int batch_size = 1;       ///< B of the initial minibatch; the released code's B = 1
+  int iterations = 100;     ///< T: iterations t = 0..T are recorded
+  double baseline = 0.0;    ///< b_i of eq. `eq: grad2` (the same for all agents)
+  PreconditionerOptions preconditioner{};  ///< H_i^t; Identity gives MDPGT
+  ImportanceWeightOptions importance{};    ///< clipping off by default (Algorithm 1 as analysed)
+  GradientSource gradient = GradientSource::Reinforce;
+  double noise_sigma = 0.0; ///< sigma of ExactPlusNoise
+  std::uint64_t seed = 0;   ///< root seed; agent i uses the stream derive_seed(seed, i)
+};
+
+/// Throws InvalidInput naming the option (step_size > 0 finite, momentum in [0, 1], B >= 1, T >= 0, ...).
+void validate(const MdnpgOptions& o, int num_agents);
+
+/// One recorded iteration t (CHECKLIST §11, the summary level). All gradients are exact (tabular/).
+struct IterationRecord {
+  int t = 0;
+  double value_at_mean = 0;          ///< V(thetabar^t), V = (1/n) sum_i V_i
+  double grad_norm2_avg = 0;         ///< (1/n) sum_i ||grad V(theta_i^t)||^2 (global V at each copy)
+  double grad_norm2_at_mean = 0;     ///< ||grad V(thetabar^t)||^2
+  double consensus_error = 0;        ///< ||theta^t - 1 (x) thetabar^t||^2
+  double tracking_error = 0;         ///< ||y^{t+1} - 1 (x) ybar^{t+1}||^2
+  double direction_norm2 = 0;        ///< ||d^t||^2
+  double mean_direction_norm2 = 0;   ///< ||dbar^t||^2
+  double estimator_error = 0;        ///< ||v^t - gradtilde V(theta^t)||^2 (stacked, agent i vs grad V_i(theta_i))
+  double mean_estimator_error = 0;   ///< ||vbar^t - gradbar V(theta^t)||^2
+  double step_norm2 = 0;             ///< ||theta^{t+1} - theta^t||^2
+  double tracker_identity_residual = 0;   ///< max |ybar^{t+1} - vbar^t|  (needs 1^T W = 1^T)
+  double mean_update_identity_residual = 0;  ///< max |thetabar^{t+1} - thetabar^t - eta dbar^t|
+  double omega_mean = 1;             ///< mean over agents of omega_i^t (1 at t = 0)
+};
+
+struct MdnpgResult {
+  std::vector<IterationRecord> records;  ///< t = 0..T
+  Eigen::MatrixXd theta_final;           ///< theta^{T+1}, d x n
+  std::vector<Eigen::MatrixXd> theta_history;  ///< theta^t, t = 0..T (kept when keep_iterates)
+  std::uint64_t seed = 0;
+  int completed_iterations = 0;          ///< T + 1 when the run finished
+};
+
+struct RunControl {
+  bool keep_iterates = false;  ///< keep every theta^t (the paper's output rule draws from them)
+  std::function<void(int t, int T)> progress;  ///< called after each iteration (terminal display)
+};
+
+/// Runs MDNPG (or the baseline its options select) from theta^0 = theta0 for every agent.
+MdnpgResult run_mdnpg(const AgentModels& models, const Communicator& comm, const std::vector<double>& theta0,
+                      const MdnpgOptions& options, const RunControl& control = {});
+
+}  // namespace mdnpg::core

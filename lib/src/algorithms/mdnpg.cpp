@@ -1,0 +1,197 @@
+#include "mdnpg/core/mdnpg.hpp"
+
+#include <cmath>
+
+#include "mdnpg/core/sampling.hpp"
+#include "mdnpg/tabular/error.hpp"
+#include "mdnpg/tabular/exact.hpp"
+
+namespace mdnpg::core {
+namespace {
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using tabular::SoftmaxPolicy;
+
+std::vector<double> col(const MatrixXd& X, int i) { return std::vector<double>(X.col(i).data(), X.col(i).data() + X.rows()); }
+void set_col(MatrixXd& X, int i, const std::vector<double>& v) { X.col(i) = Eigen::Map<const VectorXd>(v.data(), X.rows()); }
+double consensus(const MatrixXd& X) { return (X.colwise() - X.rowwise().mean()).squaredNorm(); }
+
+class Runner {
+ public:
+  Runner(const AgentModels& m, const Communicator& c, const MdnpgOptions& o) : m_(m), comm_(c), o_(o), n_(c.num_agents()), d_(m.parametrization->num_params()) {
+    for (int i = 0; i < n_; ++i) rng_.emplace_back(derive_seed(o.seed, static_cast<std::uint64_t>(i)));
+  }
+
+  SoftmaxPolicy<double> policy(const MatrixXd& Theta, int i) const { return SoftmaxPolicy<double>(m_.parametrization, col(Theta, i)); }
+
+  /// Exact analysis of agent i's own model at its own copy (gradient and, if needed, Fisher).
+  tabular::ExactAnalysis<double> own(const MatrixXd& Theta, int i) const {
+    const bool fisher = o_.preconditioner.kind != PreconditionerKind::Identity;
+    return tabular::analyze(m_.mdps[static_cast<std::size_t>(i)], policy(Theta, i), {true, fisher, false});
+  }
+
+  std::vector<double> precondition(const tabular::ExactAnalysis<double>& an, const SoftmaxPolicy<double>& p,
+                                   const std::vector<double>& y) const {
+    if (o_.preconditioner.kind == PreconditionerKind::Identity) return y;
+    if (p.parametrization().kind() == tabular::PolicyKind::TabularSoftmax)
+      return apply_preconditioner_tabular(tabular::policy_table(p), an.average_occupancy, y, o_.preconditioner);
+    return apply_preconditioner(an.fisher, y, o_.preconditioner);
+  }
+
+  /// The gradient estimate of agent i at theta_i^t for t = 0 (minibatch B).
+  std::vector<double> initial_estimate(const MatrixXd& Theta, int i, const std::vector<double>& exact_grad) {
+    if (o_.gradient != GradientSource::Reinforce) return noisy(exact_grad, i);
+    const auto p = policy(Theta, i);
+    const auto tab = tabular::policy_table(p);
+    std::vector<double> v(static_cast<std::size_t>(d_), 0.0);
+    const auto& mdp = m_.mdps[static_cast<std::size_t>(i)];
+    for (int b = 0; b < o_.batch_size; ++b) {
+      const auto g = reinforce_gradient(sample_trajectory(mdp, tab, rng_[static_cast<std::size_t>(i)]), p, mdp.gamma(), o_.baseline);
+      for (std::size_t k = 0; k < v.size(); ++k) v[k] += g[k] / o_.batch_size;
+    }
+    return v;
+  }
+
+  std::vector<double> noisy(std::vector<double> g, int i) {
+    if (o_.gradient == GradientSource::ExactPlusNoise)
+      for (auto& x : g) x += o_.noise_sigma * rng_[static_cast<std::size_t>(i)].normal();
+    return g;
+  }
+
+  /// v_i^{t+1} from v_i^t with theta_i^t -> theta_i^{t+1}.
+  std::vector<double> next_estimate(const MatrixXd& Theta_prev, const MatrixXd& Theta, int i, const std::vector<double>& v_prev,
+                                    const std::vector<double>& exact_grad, double& omega) {
+    omega = 1.0;
+    if (o_.gradient != GradientSource::Reinforce) return noisy(exact_grad, i);
+    const auto p_new = policy(Theta, i), p_old = policy(Theta_prev, i);
+    const auto& mdp = m_.mdps[static_cast<std::size_t>(i)];
+    const auto tau = sample_trajectory(mdp, tabular::policy_table(p_new), rng_[static_cast<std::size_t>(i)]);
+    return momentum_estimate(tau, v_prev, p_old, p_new, mdp.gamma(), o_.baseline, o_.momentum, o_.importance, &omega);
+  }
+
+  /// grad V(x) = (1/n) sum_j grad V_j(x) and V(x) for the global objective (eq. `eq: marl1`).
+  std::pair<double, std::vector<double>> global(const std::vector<double>& x) const {
+    const SoftmaxPolicy<double> p(m_.parametrization, x);
+    std::vector<double> g(static_cast<std::size_t>(d_), 0.0);
+    double V = 0;
+    for (const auto& mdp : m_.mdps) {
+      const auto an = tabular::analyze(mdp, p, {true, false, false});
+      V += an.value / static_cast<double>(m_.mdps.size());
+      for (std::size_t k = 0; k < g.size(); ++k) g[k] += an.gradient[k] / static_cast<double>(m_.mdps.size());
+    }
+    return {V, g};
+  }
+
+  MdnpgResult run(const std::vector<double>& theta0, const RunControl& ctl) {
+    MdnpgResult res;
+    res.seed = o_.seed;
+    const double eta = o_.step_size;
+    MatrixXd Theta(d_, n_), V(d_, n_), Y(d_, n_), D(d_, n_), G(d_, n_);  // G: exact grad V_i(theta_i^t)
+    for (int i = 0; i < n_; ++i) Theta.col(i) = Eigen::Map<const VectorXd>(theta0.data(), d_);
+    std::vector<tabular::ExactAnalysis<double>> an(static_cast<std::size_t>(n_));
+    const auto analyse_all = [&](const MatrixXd& Th) {
+      for (int i = 0; i < n_; ++i) {
+        an[static_cast<std::size_t>(i)] = own(Th, i);
+        set_col(G, i, an[static_cast<std::size_t>(i)].gradient);
+      }
+    };
+    // Initialisation (t = 0): v^0, y^1 = W v^0, d^0 = H^0 y^1, theta^1 = W (theta^0 + eta d^0).
+    analyse_all(Theta);
+    for (int i = 0; i < n_; ++i) set_col(V, i, initial_estimate(Theta, i, col(G, i)));
+    Y = V;
+    comm_.mix(Y);
+    std::vector<double> omegas(static_cast<std::size_t>(n_), 1.0);
+    for (int t = 0; t <= o_.iterations; ++t) {
+      for (int i = 0; i < n_; ++i) set_col(D, i, precondition(an[static_cast<std::size_t>(i)], policy(Theta, i), col(Y, i)));
+      MatrixXd Theta_next = Theta + eta * D;
+      comm_.mix(Theta_next);
+      res.records.push_back(record(t, Theta, Theta_next, V, Y, D, G, omegas));
+      if (ctl.keep_iterates) res.theta_history.push_back(Theta);
+      if (ctl.progress) ctl.progress(t, o_.iterations);
+      if (t == o_.iterations) {
+        res.theta_final = Theta_next;
+        break;
+      }
+      // Step t -> t+1: new trajectories at theta^{t+1}, v^{t+1}, y^{t+2}.
+      const MatrixXd Theta_prev = Theta;
+      Theta = Theta_next;
+      analyse_all(Theta);
+      MatrixXd V_next(d_, n_);
+      for (int i = 0; i < n_; ++i)
+        set_col(V_next, i, next_estimate(Theta_prev, Theta, i, col(V, i), col(G, i), omegas[static_cast<std::size_t>(i)]));
+      Y = Y + V_next - V;
+      comm_.mix(Y);
+      V = V_next;
+    }
+    res.completed_iterations = static_cast<int>(res.records.size());
+    return res;
+  }
+
+  IterationRecord record(int t, const MatrixXd& Theta, const MatrixXd& Theta_next, const MatrixXd& V, const MatrixXd& Y,
+                         const MatrixXd& D, const MatrixXd& G, const std::vector<double>& omegas) const {
+    IterationRecord r;
+    r.t = t;
+    const VectorXd theta_bar = Theta.rowwise().mean();
+    const auto [Vbar, gbar] = global(std::vector<double>(theta_bar.data(), theta_bar.data() + d_));
+    r.value_at_mean = Vbar;
+    r.grad_norm2_at_mean = Eigen::Map<const VectorXd>(gbar.data(), d_).squaredNorm();
+    for (int i = 0; i < n_; ++i) r.grad_norm2_avg += Eigen::Map<const VectorXd>(global(col(Theta, i)).second.data(), d_).squaredNorm() / n_;
+    r.consensus_error = consensus(Theta);
+    r.tracking_error = consensus(Y);
+    r.direction_norm2 = D.squaredNorm();
+    r.mean_direction_norm2 = D.rowwise().mean().squaredNorm();
+    r.estimator_error = (V - G).squaredNorm();
+    r.mean_estimator_error = (V - G).rowwise().mean().squaredNorm();
+    r.step_norm2 = (Theta_next - Theta).squaredNorm();
+    r.tracker_identity_residual = (Y.rowwise().mean() - V.rowwise().mean()).cwiseAbs().maxCoeff();
+    r.mean_update_identity_residual =
+        (Theta_next.rowwise().mean() - theta_bar - o_.step_size * D.rowwise().mean()).cwiseAbs().maxCoeff();
+    double om = 0;
+    for (double w : omegas) om += w / n_;
+    r.omega_mean = om;
+    return r;
+  }
+
+ private:
+  const AgentModels& m_;
+  const Communicator& comm_;
+  const MdnpgOptions& o_;
+  int n_, d_;
+  std::vector<Rng> rng_;
+};
+}  // namespace
+
+void validate(const MdnpgOptions& o, int num_agents) {
+  if (!(std::isfinite(o.step_size) && o.step_size > 0))
+    throw InvalidInput("mdnpg", "step_size (eta)", "", format_value(o.step_size), "finite and > 0");
+  if (!(o.momentum >= 0 && o.momentum <= 1))
+    throw InvalidInput("mdnpg", "momentum (beta)", "", format_value(o.momentum), "0 <= beta <= 1");
+  if (o.batch_size < 1) throw InvalidInput("mdnpg", "batch_size (B)", "", std::to_string(o.batch_size), "B >= 1");
+  if (o.iterations < 0) throw InvalidInput("mdnpg", "iterations (T)", "", std::to_string(o.iterations), "T >= 0");
+  if (!std::isfinite(o.baseline)) throw InvalidInput("mdnpg", "baseline", "", format_value(o.baseline), "finite");
+  if (!(std::isfinite(o.noise_sigma) && o.noise_sigma >= 0))
+    throw InvalidInput("mdnpg", "noise_sigma", "", format_value(o.noise_sigma), "finite and >= 0");
+  if (!(o.importance.clip >= 0)) throw InvalidInput("mdnpg", "clip", "", format_value(o.importance.clip), ">= 0 (0 = off)");
+  if (num_agents < 1) throw InvalidInput("mdnpg", "num_agents", "", std::to_string(num_agents), ">= 1");
+  validate(o.preconditioner);
+}
+
+MdnpgResult run_mdnpg(const AgentModels& models, const Communicator& comm, const std::vector<double>& theta0,
+                      const MdnpgOptions& options, const RunControl& control) {
+  validate(options, comm.num_agents());
+  if (static_cast<int>(models.mdps.size()) != comm.num_agents())
+    throw InvalidInput("mdnpg", "agents", "", std::to_string(models.mdps.size()) + " models",
+                       "one model per agent of the graph (" + std::to_string(comm.num_agents()) + ")");
+  if (theta0.size() != static_cast<std::size_t>(models.parametrization->num_params()))
+    throw InvalidInput("mdnpg", "theta0", "", "size " + std::to_string(theta0.size()),
+                       "size d = " + std::to_string(models.parametrization->num_params()));
+  for (std::size_t i = 0; i < models.mdps.size(); ++i)
+    if (models.mdps[i].num_states() != models.parametrization->num_states() ||
+        models.mdps[i].num_actions() != models.parametrization->num_actions())
+      throw InvalidInput("mdnpg", "agent model", format_index({static_cast<long long>(i)}), models.mdps[i].name(),
+                         "S and A of the shared parametrisation");
+  Runner r(models, comm, options);
+  return r.run(theta0, control);
+}
+
+}  // namespace mdnpg::core

@@ -1,0 +1,157 @@
+// The sampled estimators of lib/ against the exact layer: exact expectations by enumerating
+// every trajectory (tabular::for_each_trajectory), so unbiasedness and the momentum recursion
+// (CHECKLIST §2.2, §2.3) are checked as identities, not statistically; plus one statistical test
+// of the sampler with a Markov-inequality tolerance computed from the exact variance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mdnpg/core/estimators.hpp"
+#include "mdnpg/core/sampling.hpp"
+#include "mdnpg/tabular/enumeration.hpp"
+#include "mdnpg/tabular/exact.hpp"
+#include "support/models.hpp"
+
+namespace mdnpg::core {
+namespace {
+using tabular::SoftmaxPolicy;
+using tabular::TrajectoryVisit;
+
+Trajectory to_trajectory(const TrajectoryVisit& v) {
+  return {std::vector<int>(v.states.begin(), v.states.end()), std::vector<int>(v.actions.begin(), v.actions.end()),
+          std::vector<double>(v.rewards.begin(), v.rewards.end())};
+}
+
+/// E_{tau ~ p(.|theta)}[f(tau)] exactly.
+template <class F>
+std::vector<double> expectation(const tabular::TabularMdp& m, const SoftmaxPolicy<double>& theta, F f) {
+  std::vector<double> acc;
+  tabular::for_each_trajectory(m, theta, [&](const TrajectoryVisit& v) {
+    const auto x = f(to_trajectory(v));
+    if (acc.empty()) acc.assign(x.size(), 0.0);
+    for (std::size_t i = 0; i < x.size(); ++i) acc[i] += v.probability * x[i];
+  });
+  return acc;
+}
+
+double dist(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(s);
+}
+
+struct Fixture {
+  tabular::TabularMdp m = test::random_tiny_mdp(21, {.S = 3, .A = 2, .H = 4, .gamma = 0.9});
+  SoftmaxPolicy<double> old_theta = tabular::tabular_softmax(3, 2, test::random_theta(1, 6));
+  SoftmaxPolicy<double> new_theta = tabular::tabular_softmax(3, 2, test::random_theta(2, 6));
+  // Enumeration sums <= 3888 terms of size <= ||S|| |R - b| omega <= (4 sqrt2)(4 + 1) e^{4*3*2};
+  // in practice the terms are O(10); sum_bound(3900, 10 * 3888) ~ 2e-8 would be the worst case,
+  // and the observed agreement is ~1e-15. We use 1e-11 (mollified), far below the bias (>1e-2).
+  double tol = 1e-11;
+};
+
+TEST(EstimatorsTest, ImportanceWeightedGradientIsUnbiasedAndTheUnweightedOneIsNot) {
+  Fixture f;
+  const double b = 0.4;
+  const auto gV_old = tabular::policy_gradient(f.m, f.old_theta);
+  const auto weighted = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+    auto g = reinforce_gradient(tau, f.old_theta, f.m.gamma(), b);
+    const double w = std::exp(log_importance_weight(tau, f.old_theta, f.new_theta));
+    for (auto& x : g) x *= w;
+    return g;
+  });
+  EXPECT_LT(test::max_mollified_error(weighted, gV_old), f.tol);
+  // Without omega, g(tau | theta^{t-1}) with tau ~ p(theta^t) is biased (CHECKLIST §2.2).
+  const auto unweighted = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+    return reinforce_gradient(tau, f.old_theta, f.m.gamma(), b);
+  });
+  EXPECT_GT(dist(unweighted, gV_old), 1e-3);
+  // Negative control: the swapped ratio p(new)/p(old) is also biased.
+  const auto swapped = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+    auto g = reinforce_gradient(tau, f.old_theta, f.m.gamma(), b);
+    const double w = std::exp(log_importance_weight(tau, f.new_theta, f.old_theta));
+    for (auto& x : g) x *= w;
+    return g;
+  });
+  EXPECT_GT(dist(swapped, gV_old), 1e-3);
+}
+
+TEST(EstimatorsTest, ReinforceIsUnbiasedAndItsSecondMomentIsTheExactOne) {
+  Fixture f;
+  const auto gV = tabular::policy_gradient(f.m, f.new_theta);
+  const auto mean = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+    return reinforce_gradient(tau, f.new_theta, f.m.gamma(), -1.0);
+  });
+  EXPECT_LT(test::max_mollified_error(mean, gV), f.tol);
+  const auto m2 = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+    const auto g = reinforce_gradient(tau, f.new_theta, f.m.gamma(), -1.0);
+    double s = 0;
+    for (double x : g) s += x * x;
+    return std::vector<double>{s};
+  });
+  EXPECT_LT(tol::mollified_relative_error(m2[0], tabular::reinforce_moments(f.m, f.new_theta, -1.0).second_moment), f.tol);
+}
+
+TEST(EstimatorsTest, MomentumEstimatorSatisfiesTheConditionalMeanRecursion) {
+  // E[v^{t+1} | F_t] - grad V(theta^{t+1}) = (1 - beta)(v^t - grad V(theta^t))  (CHECKLIST §2.3),
+  // for an arbitrary F_t-measurable v^t.
+  Fixture f;
+  const std::vector<double> v_t = test::random_theta(9, 6, 3.0);
+  const auto gV_t = tabular::policy_gradient(f.m, f.old_theta);
+  const auto gV_t1 = tabular::policy_gradient(f.m, f.new_theta);
+  for (double beta : {0.0, 0.3, 1.0}) {
+    const auto Ev = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+      return momentum_estimate(tau, v_t, f.old_theta, f.new_theta, f.m.gamma(), 0.2, beta);
+    });
+    std::vector<double> lhs(6), rhs(6);
+    for (std::size_t k = 0; k < 6; ++k) {
+      lhs[k] = Ev[k] - gV_t1[k];
+      rhs[k] = (1 - beta) * (v_t[k] - gV_t[k]);
+    }
+    EXPECT_LT(test::max_mollified_error(lhs, rhs), f.tol) << "beta " << beta;
+    // Negative control: clipping omega (the released code's option) breaks the recursion.
+    if (beta < 1) {
+      ImportanceWeightOptions clip{.clip = 1.0};
+      const auto Ec = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+        return momentum_estimate(tau, v_t, f.old_theta, f.new_theta, f.m.gamma(), 0.2, beta, clip);
+      });
+      std::vector<double> lc(6);
+      for (std::size_t k = 0; k < 6; ++k) lc[k] = Ec[k] - gV_t1[k];
+      EXPECT_GT(dist(lc, rhs), 1e-4) << "beta " << beta;
+    }
+  }
+}
+
+TEST(EstimatorsTest, SampledMeanConvergesToTheExactGradient) {
+  // ||mean of N samples - grad V||^2 has expectation Var/N (Var exact from the moment DP); by
+  // Markov's inequality it exceeds Var/(N delta) with probability <= delta = 1e-4. The seed is
+  // fixed, so the test is deterministic; the bound says how lucky a failure would have to be.
+  Fixture f;
+  const auto pi = tabular::policy_table(f.new_theta);
+  const auto mom = tabular::reinforce_moments(f.m, f.new_theta, 0.0);
+  Rng rng(12345);
+  const int N = 20000;
+  std::vector<double> mean(6, 0.0);
+  for (int n = 0; n < N; ++n) {
+    const auto g = reinforce_gradient(sample_trajectory(f.m, pi, rng), f.new_theta, f.m.gamma(), 0.0);
+    for (std::size_t k = 0; k < 6; ++k) mean[k] += g[k] / N;
+  }
+  const double err2 = std::pow(dist(mean, mom.mean), 2);
+  EXPECT_LT(err2, mom.variance / (N * 1e-4)) << "seed 12345";
+  EXPECT_GT(err2, 0.0);
+}
+
+TEST(EstimatorsTest, SamplingIsBitReproducibleFromTheSeed) {
+  Fixture f;
+  const auto pi = tabular::policy_table(f.new_theta);
+  Rng a(7), b(7), c(8);
+  const auto ta = sample_trajectory(f.m, pi, a), tb = sample_trajectory(f.m, pi, b);
+  EXPECT_EQ(ta.states, tb.states);
+  EXPECT_EQ(ta.actions, tb.actions);
+  bool differs = false;
+  for (int i = 0; i < 20 && !differs; ++i) differs = sample_trajectory(f.m, pi, c).states != sample_trajectory(f.m, pi, a).states;
+  EXPECT_TRUE(differs);
+}
+
+}  // namespace
+}  // namespace mdnpg::core
