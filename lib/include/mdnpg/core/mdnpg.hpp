@@ -41,7 +41,7 @@ enum class GradientSource {
 };
 
 struct MdnpgOptions {
-  double step_size = 0.05;  ///< eta; the released code rescales to a KL radius instead (NOTATION.md)
+  double step_size = 0.001; ///< eta; chosen so that MDNPG improves the paper-reward GridWorld (the released code rescales to a KL radius instead)
   double momentum = 0.2;    ///< beta; the released code's 0.2 (reference README)
   int batch_size = 1;       ///< B of the initial minibatch; the released code's B = 1
   int iterations = 100;     ///< T: iterations t = 0..T are recorded

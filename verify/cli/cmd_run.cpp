@@ -1,0 +1,198 @@
+// mdnpg run: MDNPG (Algorithm `alg: moentum pg`) or a baseline that shares its loop, on a
+// built-in multi-agent model and a communication graph, recording per iteration the quantities
+// of CHECKLIST §11 (summary level), every gradient exact.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <unistd.h>
+
+#include "command.hpp"
+#include "mdnpg/core/graph.hpp"
+#include "mdnpg/core/mdnpg.hpp"
+#include "mdnpg/tabular/environments.hpp"
+#include "mdnpg/tabular/error.hpp"
+#include "text_util.hpp"
+
+namespace mdnpg::cli {
+namespace {
+using json = nlohmann::json;
+
+struct RunOptions {
+  std::string env = "gridworld-multitask";  // the paper's multi-task experiment (§`sec: multiagent`)
+  std::string rewards = "paper";            // paper (raw, up to +-10) or unit ([-1, 1])
+  std::string algorithm = "mdnpg";
+  std::string topology = "ring";            // the paper's ring (Figure `fig: topology`)
+  std::string weights = "uniform";          // 1/(deg + 1): the paper's ring W = (I + A)/3
+  int agents = 5;                           // the paper's n = 5
+  int horizon = 0;                          // 0: the model's (GridWorld H = 100)
+  std::uint64_t seed = 0;
+  core::MdnpgOptions mdnpg;
+  std::string preconditioner = "damped";
+  std::string csv, json_file;
+};
+
+core::AgentModels build_models(const RunOptions& o) {
+  core::AgentModels m;
+  if (o.env == "gridworld-multitask") {
+    if (o.agents != 5) throw InvalidInput("options", "--agents", "", std::to_string(o.agents), "5 for gridworld-multitask (one map per agent)");
+    const auto mt = tabular::gridworld_multitask(o.rewards == "unit" ? tabular::RewardScale::Unit : tabular::RewardScale::Paper);
+    m.mdps = mt.tasks();
+    m.parametrization = mt.parametrization();
+  } else if (o.env == "garnet-multitask") {
+    for (int i = 0; i < o.agents; ++i)
+      m.mdps.push_back(tabular::garnet({.num_states = 10, .num_actions = 3, .branching = 3, .gamma = 0.9, .horizon = 10,
+                                        .seed = derive_seed(o.seed, 1000 + static_cast<std::uint64_t>(i))}));
+    m.parametrization = tabular::SoftmaxParametrization::tabular(10, 3);
+  } else if (o.env == "coop-nav") {
+    tabular::CoopNavOptions c;
+    c.num_agents = o.agents;
+    c.seed = o.seed;
+    const auto cm = tabular::cooperative_navigation(c);
+    for (int i = 0; i < cm.num_agents(); ++i) m.mdps.push_back(cm.agent(i));
+    m.parametrization = cm.parametrization();
+  } else {
+    throw InvalidInput("options", "--env", "", printable(o.env), "one of gridworld-multitask, garnet-multitask, coop-nav");
+  }
+  if (o.horizon > 0)
+    for (auto& x : m.mdps) x = x.with_horizon(o.horizon);
+  return m;
+}
+
+void apply_algorithm(RunOptions& o) {
+  using core::GradientSource;
+  using core::PreconditionerKind;
+  auto& p = o.mdnpg.preconditioner;
+  p.kind = o.preconditioner == "pinv" ? PreconditionerKind::FisherPseudoInverse
+           : o.preconditioner == "identity" ? PreconditionerKind::Identity
+                                            : PreconditionerKind::FisherDamped;
+  if (o.algorithm == "mdnpg") {
+  } else if (o.algorithm == "mdpgt") {
+    p.kind = PreconditionerKind::Identity;
+  } else if (o.algorithm == "exact-npg") {
+    o.mdnpg.gradient = GradientSource::Exact;
+  } else if (o.algorithm == "exact-gt") {
+    o.mdnpg.gradient = GradientSource::Exact;
+    p.kind = PreconditionerKind::Identity;
+  } else if (o.algorithm == "noisy-npg") {
+    o.mdnpg.gradient = GradientSource::ExactPlusNoise;
+  } else {
+    throw InvalidInput("options", "--algorithm", "", printable(o.algorithm), "one of mdnpg, mdpgt, exact-npg, exact-gt, noisy-npg");
+  }
+}
+
+json record_json(const core::IterationRecord& r) {
+  return {{"t", r.t}, {"value_at_mean", r.value_at_mean}, {"grad_norm2_avg", r.grad_norm2_avg},
+          {"grad_norm2_at_mean", r.grad_norm2_at_mean}, {"consensus_error", r.consensus_error},
+          {"tracking_error", r.tracking_error}, {"direction_norm2", r.direction_norm2},
+          {"mean_direction_norm2", r.mean_direction_norm2}, {"estimator_error", r.estimator_error},
+          {"mean_estimator_error", r.mean_estimator_error}, {"step_norm2", r.step_norm2},
+          {"tracker_identity_residual", r.tracker_identity_residual},
+          {"mean_update_identity_residual", r.mean_update_identity_residual}, {"omega_mean", r.omega_mean}};
+}
+}  // namespace
+
+Command make_run_command() {
+  Command c;
+  c.name = "run";
+  c.summary = "run MDNPG or a baseline on a multi-agent model and record the proof quantities per iteration";
+  c.run = [](const std::vector<std::string>& args, std::ostream& out, std::ostream& err) -> int {
+    RunOptions o;
+    o.mdnpg.iterations = 100;
+    o.mdnpg.preconditioner.damping = 0.1;  // the released code's damping of the natural-gradient solve
+    CLI::App app{"mdnpg run: Algorithm 1 (MDNPG) or a baseline with the real stochastic estimators on exact models.\n"
+                 "Every gradient in the records is exact (tabular/)."};
+    app.add_option("--env", o.env, "gridworld-multitask (default, 5 agents), garnet-multitask, coop-nav");
+    app.add_option("--rewards", o.rewards, "gridworld rewards: paper (raw) or unit (scaled into [-1, 1])")
+        ->check(CLI::IsMember({"paper", "unit"}));
+    app.add_option("--algorithm", o.algorithm, "mdnpg (default), mdpgt (H = I), exact-npg, exact-gt, noisy-npg");
+    app.add_option("--topology", o.topology, "communication graph (mdnpg graph --help lists them); default ring");
+    app.add_option("--weights", o.weights, "weight scheme (default uniform, the paper's ring W = (I + A)/3)");
+    app.add_option("--agents", o.agents, "number of agents n (default 5)");
+    app.add_option("--iterations", o.mdnpg.iterations, "T: iterations t = 0..T are recorded (default 100)");
+    app.add_option("--step-size", o.mdnpg.step_size, "eta (default 0.001: learns on the paper-reward multi-task GridWorld; larger steps collapse the policy)");
+    app.add_option("--momentum", o.mdnpg.momentum, "beta (default 0.2, the released code's)");
+    app.add_option("--batch", o.mdnpg.batch_size, "B, initial minibatch (default 1, the released code's)");
+    app.add_option("--baseline", o.mdnpg.baseline, "constant baseline b of eq. grad2 (default 0)");
+    app.add_option("--preconditioner", o.preconditioner, "damped (default), pinv or identity")
+        ->check(CLI::IsMember({"damped", "pinv", "identity"}));
+    app.add_option("--damping", o.mdnpg.preconditioner.damping, "eps of (F + eps I)^-1 (default 0.1, the released code's)");
+    app.add_option("--clip", o.mdnpg.importance.clip, "clip omega at this value (default 0: off, as analysed)");
+    app.add_option("--noise-sigma", o.mdnpg.noise_sigma, "sigma of noisy-npg's Gaussian gradient noise");
+    app.add_option("--horizon", o.horizon, "override the models' horizon");
+    app.add_option("--seed", o.seed, "root seed (agent i uses its own derived stream)");
+    app.add_option("--csv", o.csv, "write the per-iteration records as CSV");
+    app.add_option("--json", o.json_file, "write configuration and records as JSON");
+    std::vector<std::string> rev(args.rbegin(), args.rend());
+    try {
+      app.parse(rev);
+    } catch (const CLI::CallForHelp&) {
+      out << app.help();
+      return kExitOk;
+    }
+    apply_algorithm(o);
+    o.mdnpg.seed = o.seed;
+    const auto models = build_models(o);
+    graph::TopologySpec spec;
+    spec.name = o.topology;
+    spec.num_agents = static_cast<int>(models.mdps.size());
+    spec.seed = o.seed;
+    const auto topo = graph::make_topology(spec);
+    const auto scheme = graph::parse_weight_scheme(topo.fixed_scheme ? *topo.fixed_scheme : o.weights);
+    const auto W = graph::mixing_matrix(topo.graph, scheme);
+    core::validate(o.mdnpg, static_cast<int>(W.rows()));
+    const core::InProcessCommunicator comm(W);
+    core::RunControl ctl;
+    const bool tty = ::isatty(2) != 0;
+    if (tty)
+      ctl.progress = [&err](int t, int T) {
+        if (t % 10 == 0 || t == T) err << "\rmdnpg run: iteration " << t << " / " << T << std::flush;
+      };
+    const auto res = core::run_mdnpg(models, comm, std::vector<double>(static_cast<std::size_t>(models.parametrization->num_params()), 0.0),
+                                     o.mdnpg, ctl);
+    if (tty) err << "\n";
+    // Everything computed: now write.
+    json cfg = {{"env", o.env}, {"rewards", o.rewards}, {"algorithm", o.algorithm}, {"topology", topo.description},
+                {"weights", graph::scheme_name(scheme)}, {"agents", W.rows()}, {"iterations", o.mdnpg.iterations},
+                {"step_size", o.mdnpg.step_size}, {"momentum", o.mdnpg.momentum}, {"batch", o.mdnpg.batch_size},
+                {"baseline", o.mdnpg.baseline}, {"preconditioner", o.preconditioner}, {"damping", o.mdnpg.preconditioner.damping},
+                {"clip", o.mdnpg.importance.clip}, {"seed", o.seed}};
+    if (!o.json_file.empty()) {
+      json j = {{"config", cfg}, {"records", json::array()}};
+      for (const auto& r : res.records) j["records"].push_back(record_json(r));
+      write_file_atomically(o.json_file, j.dump(1) + "\n");
+    }
+    if (!o.csv.empty()) {
+      std::ostringstream os;
+      os << std::setprecision(17) << "# mdnpg run " << cfg.dump() << "\n";
+      const auto keys = record_json(res.records[0]);
+      bool first = true;
+      for (auto it = keys.begin(); it != keys.end(); ++it, first = false) os << (first ? "" : ",") << it.key();
+      os << "\n";
+      for (const auto& r : res.records) {
+        const auto j = record_json(r);
+        first = true;
+        for (auto it = j.begin(); it != j.end(); ++it, first = false) os << (first ? "" : ",") << it.value().dump();
+        os << "\n";
+      }
+      write_file_atomically(o.csv, os.str());
+    }
+    out << "# mdnpg run " << cfg.dump() << "\n";
+    out << std::setprecision(6);
+    out << "     t   V(theta_bar)   (1/n)sum||grad V(theta_i)||^2   consensus   tracking   ||v - grad||^2\n";
+    const int T = o.mdnpg.iterations;
+    for (const auto& r : res.records)
+      if (r.t % std::max(1, T / 10) == 0 || r.t == T)
+        out << std::setw(6) << r.t << "  " << std::setw(13) << r.value_at_mean << "  " << std::setw(30) << r.grad_norm2_avg << "  "
+            << std::setw(10) << r.consensus_error << " " << std::setw(10) << r.tracking_error << "  " << std::setw(14)
+            << r.estimator_error << "\n";
+    double avg = 0;
+    for (const auto& r : res.records) avg += r.grad_norm2_avg / static_cast<double>(res.records.size());
+    out << "E||grad V(theta_out)||^2 for this run (theta_out uniform over i and t, exact given the path): " << avg << "\n";
+    return kExitOk;
+  };
+  return c;
+}
+
+}  // namespace mdnpg::cli
