@@ -11,6 +11,7 @@
 #include "command.hpp"
 #include "mdnpg/core/graph.hpp"
 #include "mdnpg/core/mdnpg.hpp"
+#include "mdnpg/core/trace.hpp"
 #include "mdnpg/tabular/environments.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "text_util.hpp"
@@ -30,7 +31,7 @@ struct RunOptions {
   std::uint64_t seed = 0;
   core::MdnpgOptions mdnpg;
   std::string preconditioner = "damped";
-  std::string csv, json_file;
+  std::string csv, json_file, trace, trace_level = "summary";
 };
 
 core::AgentModels build_models(const RunOptions& o) {
@@ -124,6 +125,9 @@ Command make_run_command() {
     app.add_option("--seed", o.seed, "root seed (agent i uses its own derived stream)");
     app.add_option("--csv", o.csv, "write the per-iteration records as CSV");
     app.add_option("--json", o.json_file, "write configuration and records as JSON");
+    app.add_option("--trace", o.trace, "write a binary trace as the run goes (mdnpg trace FILE exports it)");
+    app.add_option("--trace-level", o.trace_level, "summary (scalars) or full (also theta^t, v^t, y^{t+1}, d^t)")
+        ->check(CLI::IsMember({"summary", "full"}));
     std::vector<std::string> rev(args.rbegin(), args.rend());
     try {
       app.parse(rev);
@@ -149,9 +153,17 @@ Command make_run_command() {
       ctl.progress = [&err](int t, int T) {
         if (t % 10 == 0 || t == T) err << "\rmdnpg run: iteration " << t << " / " << T << std::flush;
       };
+    json cfg0 = {{"env", o.env}, {"algorithm", o.algorithm}, {"topology", topo.description}, {"seed", o.seed}};
+    std::unique_ptr<core::TraceWriter> trace;
+    if (!o.trace.empty()) {
+      trace = std::make_unique<core::TraceWriter>(o.trace, cfg0, o.trace_level == "full" ? core::TraceLevel::Full : core::TraceLevel::Summary,
+                                                  models.parametrization->num_params(), static_cast<int>(W.rows()));
+      ctl.on_iteration = [&trace](const core::IterationRecord& r, const core::IterationState& st) { trace->append(r, &st); };
+    }
     const auto res = core::run_mdnpg(models, comm, std::vector<double>(static_cast<std::size_t>(models.parametrization->num_params()), 0.0),
                                      o.mdnpg, ctl);
     if (tty) err << "\n";
+    if (trace) trace->finish();
     // Everything computed: now write.
     json cfg = {{"env", o.env}, {"rewards", o.rewards}, {"algorithm", o.algorithm}, {"topology", topo.description},
                 {"weights", graph::scheme_name(scheme)}, {"agents", W.rows()}, {"iterations", o.mdnpg.iterations},

@@ -8,7 +8,8 @@
 
 namespace {
 std::vector<mdnpg::cli::Command> commands() {
-  return {mdnpg::cli::make_exact_command(), mdnpg::cli::make_graph_command(), mdnpg::cli::make_run_command()};
+  return {mdnpg::cli::make_exact_command(), mdnpg::cli::make_graph_command(), mdnpg::cli::make_run_command(),
+          mdnpg::cli::make_trace_command()};
 }
 
 void usage(std::ostream& os) {

@@ -107,6 +107,7 @@ class Runner {
       comm_.mix(Theta_next);
       res.records.push_back(record(t, Theta, Theta_next, V, Y, D, G, omegas));
       if (ctl.keep_iterates) res.theta_history.push_back(Theta);
+      if (ctl.on_iteration) ctl.on_iteration(res.records.back(), IterationState{t, Theta, V, Y, D});
       if (ctl.progress) ctl.progress(t, o_.iterations);
       if (t == o_.iterations) {
         res.theta_final = Theta_next;

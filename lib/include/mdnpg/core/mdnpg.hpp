@@ -74,6 +74,12 @@ struct IterationRecord {
   double omega_mean = 1;             ///< mean over agents of omega_i^t (1 at t = 0)
 };
 
+/// The full state of iteration t (CHECKLIST §0.1): (theta^t, v^t, y^{t+1}, d^t), each d x n.
+struct IterationState {
+  int t = 0;
+  Eigen::MatrixXd theta, v, y, d;
+};
+
 struct MdnpgResult {
   std::vector<IterationRecord> records;  ///< t = 0..T
   Eigen::MatrixXd theta_final;           ///< theta^{T+1}, d x n
@@ -85,6 +91,9 @@ struct MdnpgResult {
 struct RunControl {
   bool keep_iterates = false;  ///< keep every theta^t (the paper's output rule draws from them)
   std::function<void(int t, int T)> progress;  ///< called after each iteration (terminal display)
+  /// Called after each iteration with its record and full state (traces are written from here,
+  /// so an interrupted run has written every finished iteration).
+  std::function<void(const IterationRecord&, const IterationState&)> on_iteration;
 };
 
 /// Runs MDNPG (or the baseline its options select) from theta^0 = theta0 for every agent.

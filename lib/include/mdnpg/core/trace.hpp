@@ -1,0 +1,66 @@
+// Run traces: a compact binary, columnar-per-iteration format with CSV export. A trace is
+// written as the run goes (one checksummed block per iteration, flushed), so an interrupted
+// run leaves a trace that is complete up to a marked iteration; a trace whose blocks do not
+// verify is rejected, never silently truncated.
+//
+// Layout (little-endian as written by this machine; the header records the byte order):
+//   "MDNPGTR1" | u32 header length | header JSON {config, columns, level, d, n}
+//   per iteration: "ITER" | u64 payload bytes | payload (f64 columns, then at level full the
+//                  d x n matrices theta^t, v^t, y^{t+1}, d^t, column-major) | u64 FNV-1a of payload
+//   at the end:    "DONE" | u64 number of iteration blocks
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "mdnpg/core/mdnpg.hpp"
+
+namespace mdnpg::core {
+
+enum class TraceLevel { Summary, Full };
+
+/// The summary columns of an IterationRecord, in file order.
+const std::vector<std::string>& trace_columns();
+std::vector<double> trace_values(const IterationRecord& r);
+
+class TraceWriter {
+ public:
+  /// Opens (truncates) `path`; throws InvalidInput naming the path if it cannot.
+  TraceWriter(const std::string& path, const nlohmann::json& config, TraceLevel level, int d, int n);
+  /// Appends iteration t; at level Full the four d x n state matrices are required.
+  void append(const IterationRecord& r, const IterationState* state = nullptr);
+  /// Writes the end marker. A trace without it reads as interrupted.
+  void finish();
+
+ private:
+  std::ofstream f_;
+  std::string path_;
+  TraceLevel level_;
+  int d_, n_;
+  std::uint64_t blocks_ = 0;
+};
+
+struct Trace {
+  nlohmann::json config;
+  TraceLevel level = TraceLevel::Summary;
+  int d = 0, n = 0;
+  std::vector<std::vector<double>> rows;        ///< one per iteration, trace_columns() order
+  std::vector<IterationState> states;           ///< level Full only
+  bool complete = false;                        ///< the end marker was found and matches
+  int last_iteration = -1;                      ///< the marked iteration the trace is complete up to
+};
+
+/// Reads a trace. Throws InvalidInput (naming the file, the block and the byte offset) for a bad
+/// magic, a malformed header or a block whose checksum fails; a file cut inside the last block
+/// (an interrupted run) reads as complete = false up to the last verified block.
+Trace read_trace(const std::string& path);
+
+/// CSV of the summary columns, with the configuration as a comment line.
+std::string trace_to_csv(const Trace& t);
+
+}  // namespace mdnpg::core

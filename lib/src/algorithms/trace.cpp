@@ -1,0 +1,172 @@
+#include "mdnpg/core/trace.hpp"
+
+#include <cstring>
+
+#include "mdnpg/tabular/error.hpp"
+
+namespace mdnpg::core {
+namespace {
+constexpr char kMagic[8] = {'M', 'D', 'N', 'P', 'G', 'T', 'R', '1'};
+
+std::uint64_t fnv1a(const char* p, std::size_t n) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(p[i]);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+template <class X>
+void put(std::string& buf, const X& x) {
+  buf.append(reinterpret_cast<const char*>(&x), sizeof(X));
+}
+void put_matrix(std::string& buf, const Eigen::MatrixXd& M) {
+  buf.append(reinterpret_cast<const char*>(M.data()), static_cast<std::size_t>(M.size()) * sizeof(double));
+}
+}  // namespace
+
+const std::vector<std::string>& trace_columns() {
+  static const std::vector<std::string> c{"t", "value_at_mean", "grad_norm2_avg", "grad_norm2_at_mean", "consensus_error",
+                                          "tracking_error", "direction_norm2", "mean_direction_norm2", "estimator_error",
+                                          "mean_estimator_error", "step_norm2", "tracker_identity_residual",
+                                          "mean_update_identity_residual", "omega_mean"};
+  return c;
+}
+
+std::vector<double> trace_values(const IterationRecord& r) {
+  return {static_cast<double>(r.t), r.value_at_mean, r.grad_norm2_avg, r.grad_norm2_at_mean, r.consensus_error,
+          r.tracking_error, r.direction_norm2, r.mean_direction_norm2, r.estimator_error, r.mean_estimator_error,
+          r.step_norm2, r.tracker_identity_residual, r.mean_update_identity_residual, r.omega_mean};
+}
+
+TraceWriter::TraceWriter(const std::string& path, const nlohmann::json& config, TraceLevel level, int d, int n)
+    : f_(path, std::ios::binary | std::ios::trunc), path_(path), level_(level), d_(d), n_(n) {
+  if (!f_) throw InvalidInput(path, "trace file", "", "cannot be created", "a writable path");
+  const std::uint32_t one = 1;
+  const bool little = *reinterpret_cast<const unsigned char*>(&one) == 1;
+  const nlohmann::json h = {{"config", config}, {"columns", trace_columns()}, {"level", level == TraceLevel::Full ? "full" : "summary"},
+                            {"d", d}, {"n", n}, {"byte_order", little ? "little" : "big"}};
+  const std::string hs = h.dump();
+  f_.write(kMagic, 8);
+  const auto len = static_cast<std::uint32_t>(hs.size());
+  f_.write(reinterpret_cast<const char*>(&len), 4);
+  f_.write(hs.data(), static_cast<std::streamsize>(hs.size()));
+  f_.flush();
+}
+
+void TraceWriter::append(const IterationRecord& r, const IterationState* state) {
+  std::string payload;
+  for (double x : trace_values(r)) put(payload, x);
+  if (level_ == TraceLevel::Full) {
+    if (!state || state->theta.rows() != d_ || state->theta.cols() != n_)
+      throw InvalidInput(path_, "trace state", "", "missing or of the wrong size", "d x n matrices at level full");
+    put_matrix(payload, state->theta);
+    put_matrix(payload, state->v);
+    put_matrix(payload, state->y);
+    put_matrix(payload, state->d);
+  }
+  std::string block("ITER");
+  put(block, static_cast<std::uint64_t>(payload.size()));
+  block += payload;
+  put(block, fnv1a(payload.data(), payload.size()));
+  f_.write(block.data(), static_cast<std::streamsize>(block.size()));
+  f_.flush();  // an interrupted run keeps every finished iteration
+  ++blocks_;
+  if (!f_) throw InvalidInput(path_, "trace file", "", "write failed", "writable to the end (disk full?)");
+}
+
+void TraceWriter::finish() {
+  f_.write("DONE", 4);
+  f_.write(reinterpret_cast<const char*>(&blocks_), 8);
+  f_.flush();
+  f_.close();
+}
+
+Trace read_trace(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InvalidInput(path, "trace file", "", "cannot be opened", "an existing, readable file");
+  std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (all.size() < 12 || std::memcmp(all.data(), kMagic, 8) != 0)
+    throw InvalidInput(path, "trace header", "[byte 0]", "not MDNPGTR1", "an mdnpg trace file");
+  std::uint32_t len;
+  std::memcpy(&len, all.data() + 8, 4);
+  if (12 + static_cast<std::size_t>(len) > all.size())
+    throw InvalidInput(path, "trace header", "[byte 8]", "length " + std::to_string(len), "within the file");
+  Trace t;
+  nlohmann::json h;
+  try {
+    h = nlohmann::json::parse(all.substr(12, len));
+    t.config = h.at("config");
+    t.level = h.at("level").get<std::string>() == "full" ? TraceLevel::Full : TraceLevel::Summary;
+    t.d = h.at("d").get<int>();
+    t.n = h.at("n").get<int>();
+    if (h.at("columns").get<std::vector<std::string>>() != trace_columns())
+      throw InvalidInput(path, "trace header", "", "columns", "the columns of this mdnpg version");
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidInput(path, std::string("trace header is not valid (") + e.what() + ")");
+  }
+  const std::size_t ncol = trace_columns().size();
+  const std::size_t mat = static_cast<std::size_t>(t.d) * static_cast<std::size_t>(t.n);
+  const std::size_t expect = (ncol + (t.level == TraceLevel::Full ? 4 * mat : 0)) * sizeof(double);
+  std::size_t pos = 12 + len;
+  while (pos < all.size()) {
+    if (all.size() - pos >= 12 && all.compare(pos, 4, "DONE") == 0) {
+      std::uint64_t count;
+      std::memcpy(&count, all.data() + pos + 4, 8);
+      if (count != t.rows.size() || pos + 12 != all.size())
+        throw InvalidInput(path, "trace end marker", "[byte " + std::to_string(pos) + "]", std::to_string(count) + " blocks",
+                           "the number of iteration blocks read (" + std::to_string(t.rows.size()) + ") at the end of the file");
+      t.complete = true;
+      break;
+    }
+    if (all.size() - pos < 12 + expect + 8) break;  // cut inside the last block: an interrupted run
+    if (all.compare(pos, 4, "ITER") != 0)
+      throw InvalidInput(path, "trace block", "[byte " + std::to_string(pos) + "]", "no ITER marker", "an iteration block");
+    std::uint64_t plen, sum;
+    std::memcpy(&plen, all.data() + pos + 4, 8);
+    if (plen != expect)
+      throw InvalidInput(path, "trace block", "[byte " + std::to_string(pos) + "]", "payload " + std::to_string(plen),
+                         "payload of " + std::to_string(expect) + " bytes");
+    const char* p = all.data() + pos + 12;
+    std::memcpy(&sum, p + plen, 8);
+    if (sum != fnv1a(p, plen))
+      throw InvalidInput(path, "trace block", "[byte " + std::to_string(pos) + "]", "checksum mismatch",
+                         "an intact block (the file is corrupted)");
+    std::vector<double> row(ncol);
+    std::memcpy(row.data(), p, ncol * sizeof(double));
+    if (t.level == TraceLevel::Full) {
+      IterationState st;
+      st.t = static_cast<int>(row[0]);
+      const double* m = reinterpret_cast<const double*>(p + ncol * sizeof(double));
+      Eigen::MatrixXd* out[4] = {&st.theta, &st.v, &st.y, &st.d};
+      for (int k = 0; k < 4; ++k) {
+        out[k]->resize(t.d, t.n);
+        std::memcpy(out[k]->data(), m + static_cast<std::size_t>(k) * mat, mat * sizeof(double));
+      }
+      t.states.push_back(std::move(st));
+    }
+    t.rows.push_back(std::move(row));
+    pos += 12 + plen + 8;
+  }
+  t.last_iteration = t.rows.empty() ? -1 : static_cast<int>(t.rows.back()[0]);
+  return t;
+}
+
+std::string trace_to_csv(const Trace& t) {
+  std::string s = "# " + t.config.dump() + (t.complete ? "" : " (INCOMPLETE: interrupted after iteration " + std::to_string(t.last_iteration) + ")") + "\n";
+  const auto& cols = trace_columns();
+  for (std::size_t i = 0; i < cols.size(); ++i) s += (i ? "," : "") + cols[i];
+  s += "\n";
+  char buf[64];
+  for (const auto& r : t.rows) {
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      std::snprintf(buf, sizeof buf, "%.17g", r[i]);
+      s += (i ? "," : "");
+      s += buf;
+    }
+    s += "\n";
+  }
+  return s;
+}
+
+}  // namespace mdnpg::core

@@ -1,0 +1,88 @@
+// Traces: round trip at both levels, an interrupted run reads as complete up to a marked
+// iteration, a corrupted block is rejected.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "mdnpg/core/trace.hpp"
+#include "mdnpg/tabular/error.hpp"
+#include "support/models.hpp"
+
+namespace mdnpg::core {
+namespace {
+
+struct Run {
+  std::string path;
+  MdnpgResult res;
+  std::vector<IterationState> states;
+};
+
+Run run_with_trace(TraceLevel level, const std::string& name, bool finish = true) {
+  AgentModels m;
+  for (int i = 0; i < 3; ++i) m.mdps.push_back(test::random_tiny_mdp(7 + static_cast<std::uint64_t>(i), {.S = 3, .A = 2, .H = 4}));
+  m.parametrization = tabular::SoftmaxParametrization::tabular(3, 2);
+  Eigen::MatrixXd W = Eigen::MatrixXd::Constant(3, 3, 1.0 / 3);
+  Run r;
+  r.path = (std::filesystem::temp_directory_path() / name).string();
+  TraceWriter w(r.path, {{"test", name}}, level, 6, 3);
+  RunControl ctl;
+  ctl.on_iteration = [&](const IterationRecord& rec, const IterationState& st) {
+    w.append(rec, &st);
+    r.states.push_back(st);
+  };
+  MdnpgOptions o;
+  o.iterations = 8;
+  o.seed = 5;
+  r.res = run_mdnpg(m, InProcessCommunicator(W), std::vector<double>(6, 0.0), o, ctl);
+  if (finish) w.finish();
+  return r;
+}
+
+TEST(TraceTest, RoundTripAtBothLevels) {
+  for (auto level : {TraceLevel::Summary, TraceLevel::Full}) {
+    const auto r = run_with_trace(level, level == TraceLevel::Full ? "full.trace" : "summary.trace");
+    const auto t = read_trace(r.path);
+    EXPECT_TRUE(t.complete);
+    EXPECT_EQ(t.last_iteration, 8);
+    ASSERT_EQ(t.rows.size(), 9u);
+    for (std::size_t k = 0; k < t.rows.size(); ++k) EXPECT_EQ(t.rows[k], trace_values(r.res.records[k]));  // bit-exact
+    if (level == TraceLevel::Full) {
+      ASSERT_EQ(t.states.size(), 9u);
+      EXPECT_EQ(t.states[4].theta, r.states[4].theta);
+      EXPECT_EQ(t.states[4].y, r.states[4].y);
+    }
+    EXPECT_NE(trace_to_csv(t).find("consensus_error"), std::string::npos);
+    std::filesystem::remove(r.path);
+  }
+}
+
+TEST(TraceTest, InterruptedRunIsCompleteUpToAMarkedIteration) {
+  const auto r = run_with_trace(TraceLevel::Summary, "cut.trace");
+  const auto size = std::filesystem::file_size(r.path);
+  // Cut inside the 6th block and drop the end marker: iterations 0..4 survive.
+  const std::size_t block = 12 + trace_columns().size() * 8 + 8;
+  const std::size_t header = size - 9 * block - 12;
+  std::filesystem::resize_file(r.path, header + 5 * block + block / 2);
+  const auto t = read_trace(r.path);
+  EXPECT_FALSE(t.complete);
+  EXPECT_EQ(t.last_iteration, 4);
+  EXPECT_NE(trace_to_csv(t).find("INCOMPLETE"), std::string::npos);
+  std::filesystem::remove(r.path);
+}
+
+TEST(TraceTest, CorruptedBlockIsRejected) {
+  const auto r = run_with_trace(TraceLevel::Summary, "bad.trace");
+  {
+    std::fstream f(r.path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(-40, std::ios::end);  // inside the last block's payload
+    f.put('\x7f');
+  }
+  EXPECT_THROW(read_trace(r.path), InvalidInput);
+  std::filesystem::remove(r.path);
+  EXPECT_THROW(read_trace("/nonexistent/x.trace"), InvalidInput);
+}
+
+}  // namespace
+}  // namespace mdnpg::core

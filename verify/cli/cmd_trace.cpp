@@ -1,0 +1,42 @@
+// mdnpg trace: reads a binary trace written by `mdnpg run --trace` and exports it as CSV,
+// saying whether the run completed or up to which iteration an interrupted run is complete.
+#include <CLI/CLI.hpp>
+#include <ostream>
+
+#include "command.hpp"
+#include "mdnpg/core/trace.hpp"
+
+namespace mdnpg::cli {
+
+Command make_trace_command() {
+  Command c;
+  c.name = "trace";
+  c.summary = "export a run trace (mdnpg run --trace) as CSV; reports interrupted and rejects corrupted traces";
+  c.run = [](const std::vector<std::string>& args, std::ostream& out, std::ostream& err) -> int {
+    std::string file, csv;
+    CLI::App app{"mdnpg trace FILE [--csv OUT]: summary of a trace, or its CSV export"};
+    app.add_option("file", file, "trace file")->required();
+    app.add_option("--csv", csv, "write the per-iteration columns as CSV (default: print a summary)");
+    std::vector<std::string> rev(args.rbegin(), args.rend());
+    try {
+      app.parse(rev);
+    } catch (const CLI::CallForHelp&) {
+      out << app.help();
+      return kExitOk;
+    }
+    const auto t = core::read_trace(file);
+    if (!t.complete)
+      err << "mdnpg trace: warning: the run was interrupted; the trace is complete up to iteration " << t.last_iteration << "\n";
+    if (!csv.empty()) {
+      write_file_atomically(csv, core::trace_to_csv(t));
+      return kExitOk;
+    }
+    out << "trace: " << t.rows.size() << " iterations (" << (t.complete ? "complete" : "INCOMPLETE") << "), level "
+        << (t.level == core::TraceLevel::Full ? "full" : "summary") << ", d = " << t.d << ", n = " << t.n << "\n"
+        << "config: " << t.config.dump() << "\n";
+    return kExitOk;
+  };
+  return c;
+}
+
+}  // namespace mdnpg::cli
