@@ -18,6 +18,7 @@ find_package(Boost 1.74 REQUIRED)
 find_package(spectra 1.0 CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 2.1 CONFIG REQUIRED)
+find_package(Threads REQUIRED)
 
 include(cmake/mdnpg_targets.cmake)
 

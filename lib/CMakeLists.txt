@@ -4,4 +4,4 @@
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 mdnpg_add_library(mdnpg_core core
   SOURCES ${CORE_SOURCES}
-  DEPS mdnpg::tabular Eigen3::Eigen Spectra::Spectra nlohmann_json::nlohmann_json)
+  DEPS mdnpg::tabular Eigen3::Eigen Spectra::Spectra nlohmann_json::nlohmann_json Threads::Threads)

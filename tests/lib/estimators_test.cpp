@@ -122,6 +122,18 @@ TEST(EstimatorsTest, MomentumEstimatorSatisfiesTheConditionalMeanRecursion) {
   }
 }
 
+TEST(EstimatorsTest, SampledFisherIsUnbiased) {
+  // E[(1/H) sum_h psi psi^T] = F of `def fim`, exactly by enumeration.
+  Fixture f;
+  const auto F = tabular::fisher_information_horizon_averaged(f.m, f.new_theta).to_dense();
+  const auto EF = expectation(f.m, f.new_theta, [&](const Trajectory& tau) { return sampled_fisher(tau, f.new_theta).to_dense(); });
+  EXPECT_LT(test::max_mollified_error(EF, F), f.tol);
+  // One trajectory is not the expectation (negative control).
+  Rng rng(1);
+  const auto one = sampled_fisher(sample_trajectory(f.m, tabular::policy_table(f.new_theta), rng), f.new_theta).to_dense();
+  EXPECT_GT(test::max_mollified_error(one, F), 1e-3);
+}
+
 TEST(EstimatorsTest, SampledMeanConvergesToTheExactGradient) {
   // ||mean of N samples - grad V||^2 has expectation Var/N (Var exact from the moment DP); by
   // Markov's inequality it exceeds Var/(N delta) with probability <= delta = 1e-4. The seed is

@@ -150,6 +150,27 @@ TEST(MdnpgTest, RunsAreBitReproducibleFromTheRootSeed) {
   EXPECT_NE(a.theta_final, c.theta_final);
 }
 
+TEST(MdnpgTest, ResultsDoNotDependOnTheThreadCount) {
+  const auto m = tiny_multitask(5);
+  const InProcessCommunicator comm(ring_W(5));
+  MdnpgOptions o;
+  o.iterations = 12;
+  o.seed = 42;
+  o.sampled_fisher = true;
+  o.threads = 1;
+  const auto a = run_mdnpg(m, comm, std::vector<double>(12, 0.0), o);
+  o.threads = 3;
+  const auto b = run_mdnpg(m, comm, std::vector<double>(12, 0.0), o);
+  EXPECT_EQ(a.theta_final, b.theta_final);
+  for (std::size_t t = 0; t < a.records.size(); ++t) {
+    EXPECT_EQ(a.records[t].grad_norm2_avg, b.records[t].grad_norm2_avg);
+    EXPECT_EQ(a.records[t].tracking_error, b.records[t].tracking_error);
+  }
+  // Negative control: the sampled Fisher changes the run (it is really used).
+  o.sampled_fisher = false;
+  EXPECT_NE(run_mdnpg(m, comm, std::vector<double>(12, 0.0), o).theta_final, a.theta_final);
+}
+
 TEST(MdnpgTest, InvalidOptionsAreRejected) {
   const auto m = tiny_multitask(2);
   const InProcessCommunicator comm(ring_W(2));

@@ -1,6 +1,7 @@
 #include "mdnpg/core/mdnpg.hpp"
 
 #include <cmath>
+#include <thread>
 
 #include "mdnpg/core/sampling.hpp"
 #include "mdnpg/tabular/error.hpp"
@@ -16,23 +17,47 @@ std::vector<double> col(const MatrixXd& X, int i) { return std::vector<double>(X
 void set_col(MatrixXd& X, int i, const std::vector<double>& v) { X.col(i) = Eigen::Map<const VectorXd>(v.data(), X.rows()); }
 double consensus(const MatrixXd& X) { return (X.colwise() - X.rowwise().mean()).squaredNorm(); }
 
+/// f(i) for i = 0..n-1 on up to `threads` threads, agent i always on the same data: each agent
+/// owns its column, its RNG stream and its trajectory, so results do not depend on the count.
+template <class F>
+void parallel_for(int n, int threads, F f) {
+  if (threads <= 1 || n <= 1) {
+    for (int i = 0; i < n; ++i) f(i);
+    return;
+  }
+  std::vector<std::thread> pool;
+  const int k = std::min(threads, n);
+  for (int w = 0; w < k; ++w)
+    pool.emplace_back([&, w] {
+      for (int i = w; i < n; i += k) f(i);
+    });
+  for (auto& th : pool) th.join();
+}
+
 class Runner {
  public:
   Runner(const AgentModels& m, const Communicator& c, const MdnpgOptions& o) : m_(m), comm_(c), o_(o), n_(c.num_agents()), d_(m.parametrization->num_params()) {
     for (int i = 0; i < n_; ++i) rng_.emplace_back(derive_seed(o.seed, static_cast<std::uint64_t>(i)));
+    last_tau_.resize(static_cast<std::size_t>(n_));
   }
 
   SoftmaxPolicy<double> policy(const MatrixXd& Theta, int i) const { return SoftmaxPolicy<double>(m_.parametrization, col(Theta, i)); }
 
   /// Exact analysis of agent i's own model at its own copy (gradient and, if needed, Fisher).
   tabular::ExactAnalysis<double> own(const MatrixXd& Theta, int i) const {
-    const bool fisher = o_.preconditioner.kind != PreconditionerKind::Identity;
+    const bool fisher = o_.preconditioner.kind != PreconditionerKind::Identity && !o_.sampled_fisher;
     return tabular::analyze(m_.mdps[static_cast<std::size_t>(i)], policy(Theta, i), {true, fisher, false});
   }
 
   std::vector<double> precondition(const tabular::ExactAnalysis<double>& an, const SoftmaxPolicy<double>& p,
-                                   const std::vector<double>& y) const {
+                                   const std::vector<double>& y, int i) {
     if (o_.preconditioner.kind == PreconditionerKind::Identity) return y;
+    if (o_.sampled_fisher) {
+      auto& tau = last_tau_[static_cast<std::size_t>(i)];
+      if (o_.gradient != GradientSource::Reinforce || tau.actions.empty())  // no estimator trajectory: draw one
+        tau = sample_trajectory(m_.mdps[static_cast<std::size_t>(i)], tabular::policy_table(p), rng_[static_cast<std::size_t>(i)]);
+      return apply_preconditioner(sampled_fisher(tau, p), y, o_.preconditioner);
+    }
     if (p.parametrization().kind() == tabular::PolicyKind::TabularSoftmax)
       return apply_preconditioner_tabular(tabular::policy_table(p), an.average_occupancy, y, o_.preconditioner);
     return apply_preconditioner(an.fisher, y, o_.preconditioner);
@@ -46,7 +71,9 @@ class Runner {
     std::vector<double> v(static_cast<std::size_t>(d_), 0.0);
     const auto& mdp = m_.mdps[static_cast<std::size_t>(i)];
     for (int b = 0; b < o_.batch_size; ++b) {
-      const auto g = reinforce_gradient(sample_trajectory(mdp, tab, rng_[static_cast<std::size_t>(i)]), p, mdp.gamma(), o_.baseline);
+      auto tau = sample_trajectory(mdp, tab, rng_[static_cast<std::size_t>(i)]);
+      const auto g = reinforce_gradient(tau, p, mdp.gamma(), o_.baseline);
+      if (b == 0) last_tau_[static_cast<std::size_t>(i)] = std::move(tau);
       for (std::size_t k = 0; k < v.size(); ++k) v[k] += g[k] / o_.batch_size;
     }
     return v;
@@ -65,7 +92,8 @@ class Runner {
     if (o_.gradient != GradientSource::Reinforce) return noisy(exact_grad, i);
     const auto p_new = policy(Theta, i), p_old = policy(Theta_prev, i);
     const auto& mdp = m_.mdps[static_cast<std::size_t>(i)];
-    const auto tau = sample_trajectory(mdp, tabular::policy_table(p_new), rng_[static_cast<std::size_t>(i)]);
+    auto& tau = last_tau_[static_cast<std::size_t>(i)];
+    tau = sample_trajectory(mdp, tabular::policy_table(p_new), rng_[static_cast<std::size_t>(i)]);
     return momentum_estimate(tau, v_prev, p_old, p_new, mdp.gamma(), o_.baseline, o_.momentum, o_.importance, &omega);
   }
 
@@ -90,19 +118,19 @@ class Runner {
     for (int i = 0; i < n_; ++i) Theta.col(i) = Eigen::Map<const VectorXd>(theta0.data(), d_);
     std::vector<tabular::ExactAnalysis<double>> an(static_cast<std::size_t>(n_));
     const auto analyse_all = [&](const MatrixXd& Th) {
-      for (int i = 0; i < n_; ++i) {
+      parallel_for(n_, o_.threads, [&](int i) {
         an[static_cast<std::size_t>(i)] = own(Th, i);
         set_col(G, i, an[static_cast<std::size_t>(i)].gradient);
-      }
+      });
     };
     // Initialisation (t = 0): v^0, y^1 = W v^0, d^0 = H^0 y^1, theta^1 = W (theta^0 + eta d^0).
     analyse_all(Theta);
-    for (int i = 0; i < n_; ++i) set_col(V, i, initial_estimate(Theta, i, col(G, i)));
+    parallel_for(n_, o_.threads, [&](int i) { set_col(V, i, initial_estimate(Theta, i, col(G, i))); });
     Y = V;
     comm_.mix(Y);
     std::vector<double> omegas(static_cast<std::size_t>(n_), 1.0);
     for (int t = 0; t <= o_.iterations; ++t) {
-      for (int i = 0; i < n_; ++i) set_col(D, i, precondition(an[static_cast<std::size_t>(i)], policy(Theta, i), col(Y, i)));
+      parallel_for(n_, o_.threads, [&](int i) { set_col(D, i, precondition(an[static_cast<std::size_t>(i)], policy(Theta, i), col(Y, i), i)); });
       MatrixXd Theta_next = Theta + eta * D;
       comm_.mix(Theta_next);
       res.records.push_back(record(t, Theta, Theta_next, V, Y, D, G, omegas));
@@ -118,8 +146,9 @@ class Runner {
       Theta = Theta_next;
       analyse_all(Theta);
       MatrixXd V_next(d_, n_);
-      for (int i = 0; i < n_; ++i)
+      parallel_for(n_, o_.threads, [&](int i) {
         set_col(V_next, i, next_estimate(Theta_prev, Theta, i, col(V, i), col(G, i), omegas[static_cast<std::size_t>(i)]));
+      });
       Y = Y + V_next - V;
       comm_.mix(Y);
       V = V_next;
@@ -136,7 +165,11 @@ class Runner {
     const auto [Vbar, gbar] = global(std::vector<double>(theta_bar.data(), theta_bar.data() + d_));
     r.value_at_mean = Vbar;
     r.grad_norm2_at_mean = Eigen::Map<const VectorXd>(gbar.data(), d_).squaredNorm();
-    for (int i = 0; i < n_; ++i) r.grad_norm2_avg += Eigen::Map<const VectorXd>(global(col(Theta, i)).second.data(), d_).squaredNorm() / n_;
+    std::vector<double> gn(static_cast<std::size_t>(n_));
+    parallel_for(n_, o_.threads, [&](int i) {
+      gn[static_cast<std::size_t>(i)] = Eigen::Map<const VectorXd>(global(col(Theta, i)).second.data(), d_).squaredNorm();
+    });
+    for (double x : gn) r.grad_norm2_avg += x / n_;  // summed in agent order: thread-count independent
     r.consensus_error = consensus(Theta);
     r.tracking_error = consensus(Y);
     r.direction_norm2 = D.squaredNorm();
@@ -159,6 +192,7 @@ class Runner {
   const MdnpgOptions& o_;
   int n_, d_;
   std::vector<Rng> rng_;
+  std::vector<Trajectory> last_tau_;  ///< tau_i^t, the trajectory behind v_i^t (for the sampled Fisher)
 };
 }  // namespace
 
@@ -174,6 +208,7 @@ void validate(const MdnpgOptions& o, int num_agents) {
     throw InvalidInput("mdnpg", "noise_sigma", "", format_value(o.noise_sigma), "finite and >= 0");
   if (!(o.importance.clip >= 0)) throw InvalidInput("mdnpg", "clip", "", format_value(o.importance.clip), ">= 0 (0 = off)");
   if (num_agents < 1) throw InvalidInput("mdnpg", "num_agents", "", std::to_string(num_agents), ">= 1");
+  if (o.threads < 1 || o.threads > 256) throw InvalidInput("mdnpg", "threads", "", std::to_string(o.threads), "1..256");
   validate(o.preconditioner);
 }
 

@@ -57,4 +57,29 @@ std::vector<double> momentum_estimate(const Trajectory& tau, const std::vector<d
   return v;
 }
 
+tabular::BlockFisher<double> sampled_fisher(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy) {
+  const auto& par = policy.parametrization();
+  tabular::BlockFisher<double> F;
+  F.dim = policy.num_params();
+  F.disjoint = par.disjoint_supports();
+  std::vector<int> block_of(uz(policy.num_states()), -1);
+  std::vector<double> pi(uz(policy.num_actions())), loc;
+  const double w = 1.0 / static_cast<double>(tau.actions.size());
+  for (std::size_t h = 0; h < tau.actions.size(); ++h) {
+    const int s = tau.states[h];
+    const auto I = par.support(s);
+    if (block_of[uz(s)] < 0) {
+      block_of[uz(s)] = static_cast<int>(F.blocks.size());
+      F.blocks.push_back({s, std::vector<int>(I.begin(), I.end()), std::vector<double>(I.size() * I.size(), 0.0)});
+    }
+    auto& M = F.blocks[uz(block_of[uz(s)])].matrix;
+    policy.probabilities(s, pi.data());
+    loc.resize(I.size());
+    policy.local_score(s, tau.actions[h], pi.data(), loc.data());
+    for (std::size_t i = 0; i < I.size(); ++i)
+      for (std::size_t j = 0; j < I.size(); ++j) M[i * I.size() + j] += w * loc[i] * loc[j];
+  }
+  return F;
+}
+
 }  // namespace mdnpg::core

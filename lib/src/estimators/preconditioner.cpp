@@ -53,7 +53,11 @@ std::vector<double> apply_preconditioner(const tabular::BlockFisher<double>& F, 
   validate(o);
   if (o.kind == PreconditionerKind::Identity) return y;
   if (!F.disjoint) return apply_preconditioner_dense(F, y, o);
+  // Coordinates outside every block have F = 0 there: (0 + eps)^{-1} y for the damped inverse,
+  // 0 for the pseudo-inverse.
   std::vector<double> out(y.size(), 0.0);
+  if (o.kind == PreconditionerKind::FisherDamped)
+    for (std::size_t k = 0; k < y.size(); ++k) out[k] = y[k] / o.damping;
   for (const auto& b : F.blocks) {
     const Index m = static_cast<Index>(b.index.size());
     VectorXd yb(m);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mdnpg/core/sampling.hpp"
+#include "mdnpg/tabular/exact.hpp"
 #include "mdnpg/tabular/policy.hpp"
 
 namespace mdnpg::core {
@@ -36,5 +37,10 @@ std::vector<double> momentum_estimate(const Trajectory& tau, const std::vector<d
                                       const tabular::SoftmaxPolicy<double>& theta_prev,
                                       const tabular::SoftmaxPolicy<double>& theta, double gamma, double baseline,
                                       double beta, const ImportanceWeightOptions& iw = {}, double* omega_out = nullptr);
+
+/// The one-trajectory sampled Fisher matrix of the paper's experiments,
+///   F_hat(tau) = (1/H) sum_{h<H} psi(s^h,a^h) psi(s^h,a^h)^T,
+/// an unbiased estimate of `def fim` (tested by enumeration). One block per visited state.
+tabular::BlockFisher<double> sampled_fisher(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy);
 
 }  // namespace mdnpg::core

@@ -51,6 +51,10 @@ struct MdnpgOptions {
   GradientSource gradient = GradientSource::Reinforce;
   double noise_sigma = 0.0; ///< sigma of ExactPlusNoise
   std::uint64_t seed = 0;   ///< root seed; agent i uses the stream derive_seed(seed, i)
+  /// H_i^t from the one-trajectory sampled Fisher of the paper's experiments (the trajectory
+  /// tau_i^t the estimator used) instead of the exact F_i(theta_i^t).
+  bool sampled_fisher = false;
+  int threads = 1;          ///< agents are processed in parallel; results are bit-identical for any count
 };
 
 /// Throws InvalidInput naming the option (step_size > 0 finite, momentum in [0, 1], B >= 1, T >= 0, ...).
