@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "mdnpg/core/conditional_moments.hpp"
 #include "mdnpg/core/estimators.hpp"
 #include "mdnpg/core/sampling.hpp"
 #include "mdnpg/tabular/enumeration.hpp"
@@ -163,6 +164,62 @@ TEST(EstimatorsTest, SamplingIsBitReproducibleFromTheSeed) {
   bool differs = false;
   for (int i = 0; i < 20 && !differs; ++i) differs = sample_trajectory(f.m, pi, c).states != sample_trajectory(f.m, pi, a).states;
   EXPECT_TRUE(differs);
+}
+
+}  // namespace
+}  // namespace mdnpg::core
+
+namespace mdnpg::core {
+namespace {
+
+TEST(ConditionalMomentsTest, MomentumMomentsEqualEnumeration) {
+  Fixture f;
+  const std::vector<double> v_t = test::random_theta(19, 6, 2.0);
+  const double beta = 0.35, b = 0.1;
+  const auto cm = momentum_conditional_moments(f.m, f.old_theta, f.new_theta, v_t, beta, b);
+  const auto Ev = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+    return momentum_estimate(tau, v_t, f.old_theta, f.new_theta, f.m.gamma(), b, beta);
+  });
+  EXPECT_LT(test::max_mollified_error(cm.mean, Ev), f.tol);
+  const auto gV = tabular::policy_gradient(f.m, f.new_theta);
+  const auto second = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+    const auto v = momentum_estimate(tau, v_t, f.old_theta, f.new_theta, f.m.gamma(), b, beta);
+    double c = 0, inc = 0, er = 0;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      c += (v[k] - Ev[k]) * (v[k] - Ev[k]);
+      inc += (v[k] - v_t[k]) * (v[k] - v_t[k]);
+      er += (v[k] - gV[k]) * (v[k] - gV[k]);
+    }
+    return std::vector<double>{c, inc, er};
+  });
+  // Second moments reach omega^2 |g|^2 ~ 1e3 here: compare relatively at 1e-10.
+  EXPECT_LT(std::abs(cm.trace_covariance - second[0]) / second[0], 1e-10);
+  EXPECT_LT(std::abs(cm.expected_increment2 - second[1]) / second[1], 1e-10);
+  EXPECT_LT(std::abs(cm.expected_error2 - second[2]) / second[2], 1e-10);
+  // Negative control: a wrong beta in the moments no longer matches.
+  const auto wrong = momentum_conditional_moments(f.m, f.old_theta, f.new_theta, v_t, 0.5, b);
+  EXPECT_GT(std::abs(wrong.trace_covariance - second[0]) / second[0], 1e-3);
+}
+
+TEST(ConditionalMomentsTest, MixedConsensusErrorEqualsEnumerationOfIndependentAgents) {
+  // u_i takes two values with probability 1/2 each, independently: enumerate the 2^n outcomes.
+  const int n = 3, d = 2;
+  Eigen::MatrixXd W(n, n);
+  W << 0.5, 0.25, 0.25, 0.25, 0.5, 0.25, 0.25, 0.25, 0.5;
+  Eigen::MatrixXd C = Eigen::MatrixXd::Random(d, n), lo = Eigen::MatrixXd::Random(d, n), hi = Eigen::MatrixXd::Random(d, n);
+  const Eigen::MatrixXd M = 0.5 * (lo + hi);
+  std::vector<double> s(n);
+  for (int i = 0; i < n; ++i) s[static_cast<std::size_t>(i)] = 0.25 * (hi.col(i) - lo.col(i)).squaredNorm();
+  const Eigen::MatrixXd Wc = W - Eigen::MatrixXd::Constant(n, n, 1.0 / n);
+  double exact = 0;
+  for (int mask = 0; mask < (1 << n); ++mask) {
+    Eigen::MatrixXd U(d, n);
+    for (int i = 0; i < n; ++i) U.col(i) = ((mask >> i) & 1) ? hi.col(i) : lo.col(i);
+    exact += ((C + U) * Wc.transpose()).squaredNorm() / (1 << n);
+  }
+  EXPECT_NEAR(expected_mixed_consensus_error(W, C, M, s), exact, 1e-14);
+  // Negative control: dropping the covariance term (treating u as its mean) underestimates.
+  EXPECT_GT(exact - ((C + M) * Wc.transpose()).squaredNorm(), 1e-3);
 }
 
 }  // namespace

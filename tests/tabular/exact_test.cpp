@@ -185,6 +185,43 @@ TEST(ExactTest, HessianByDualNumbersEqualsEnumerationAndDifferencesOfTheGradient
     for (std::size_t j = 0; j < d; ++j) EXPECT_NEAR(Hd[i * d + j], Hd[j * d + i], 1e-13);  // symmetric
 }
 
+TEST(ExactTest, ScoreProductMomentEqualsEnumeration) {
+  // E[omega_x^k (R - b)^2 S_A . S_B] under p(theta), against a direct sum over all trajectories.
+  const auto m = random_tiny_mdp(61, {.S = 3, .A = 2, .H = 4, .gamma = 0.9});
+  const auto p = tabular_softmax(3, 2, random_theta(61, 6)), pa = tabular_softmax(3, 2, random_theta(62, 6));
+  const auto pb = tabular_softmax(3, 2, random_theta(63, 6)), px = tabular_softmax(3, 2, random_theta(64, 6));
+  for (double k : {0.0, 1.0, 2.0}) {
+    const double b = 0.25;
+    double direct = 0;
+    for_each_trajectory(m, p, [&](const TrajectoryVisit& v) {
+      std::vector<double> SA(6, 0.0), SB(6, 0.0);
+      double R = 0, g = 1, lw = 0;
+      std::vector<double> lp(2), lx(2);
+      for (std::size_t h = 0; h < v.actions.size(); ++h) {
+        const auto a = pa.score(v.states[h], v.actions[h]), bb = pb.score(v.states[h], v.actions[h]);
+        for (std::size_t i = 0; i < 6; ++i) {
+          SA[i] += a[i];
+          SB[i] += bb[i];
+        }
+        R += g * v.rewards[h];
+        g *= 0.9;
+        p.log_probabilities(v.states[h], lp.data());
+        px.log_probabilities(v.states[h], lx.data());
+        lw += lx[static_cast<std::size_t>(v.actions[h])] - lp[static_cast<std::size_t>(v.actions[h])];
+      }
+      double dot = 0;
+      for (std::size_t i = 0; i < 6; ++i) dot += SA[i] * SB[i];
+      direct += v.probability * std::exp(k * lw) * (R - b) * (R - b) * dot;
+    });
+    // <= 3888 terms of size <= omega^2 (H + b)^2 ||S||^2 ~ e^{2 * 4 * 3} ... in practice O(100):
+    // relative agreement 1e-12 (mollified) is the DP-vs-sum rounding with room.
+    EXPECT_LT(tol::mollified_relative_error(score_product_moment(m, p, pa, pb, px, k, b), direct), 1e-12) << "k " << k;
+  }
+  // k = 0, A = B = theta is E||g||^2 of REINFORCE (reinforce_moments).
+  EXPECT_LT(tol::mollified_relative_error(score_product_moment(m, p, p, p, p, 0.0, 0.3),
+                                          reinforce_moments(m, p, 0.3).second_moment), 1e-13);
+}
+
 TEST(ExactTest, DiscountedFisherIsTheDiscountedSumOfOccupancies) {
   const auto m = random_tiny_mdp(51, {.S = 4, .A = 2, .H = 3, .gamma = 0.7});
   const auto pol = tabular_softmax(4, 2, random_theta(51, 8));

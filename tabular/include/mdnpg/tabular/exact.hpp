@@ -143,6 +143,19 @@ inline constexpr long long kMaxReinforceStateParams = 50'000'000;
 template <class T>
 ReinforceMoments<T> reinforce_moments(const TabularMdp& mdp, const SoftmaxPolicy<T>& policy, double baseline);
 
+/// A weighted score-product moment under tau ~ p(.|theta) (the cross moments of CHECKLIST B8):
+///   E_{tau ~ p(.|theta)}[ omega_x(tau)^k (R(tau) - b)^2 S_A(tau) . S_B(tau) ],
+///   omega_x = p(tau|theta_x) / p(tau|theta) = prod_h pi_x(a^h|s^h)/pi(a^h|s^h),
+///   S_A = sum_h grad log pi_A(a^h|s^h), S_B likewise (theta_A, theta_B of one parametrisation).
+/// With A = B = theta, k = 0 it is E||g||^2 of REINFORCE; with A = theta^{t+1} = theta, B = x =
+/// theta^t and k = 1 it is E[omega g_new . g_old]; with A = B = x = theta^t, k = 2,
+/// E[omega^2 ||g_old||^2]: the conditional moments of the momentum estimator. Moment DP over
+/// (E[1 R^j], E[1 S_A R^j], E[1 S_B R^j], E[1 S_A.S_B R^j]) per state, weights pi(a|s) (pi_x/pi)^k.
+/// Memory O(S d), refused above kMaxReinforceStateParams.
+template <class T>
+T score_product_moment(const TabularMdp& mdp, const SoftmaxPolicy<T>& theta, const SoftmaxPolicy<T>& theta_A,
+                       const SoftmaxPolicy<T>& theta_B, const SoftmaxPolicy<T>& theta_x, double k, double baseline);
+
 /// Exact Hessian of V_H (d x d, row-major): forward-mode dual numbers through
 /// `policy_gradient`, one column per parameter (no finite-difference step). Cost d gradients.
 template <class T>
@@ -161,7 +174,9 @@ std::vector<T> value_hessian(const TabularMdp& mdp, const SoftmaxPolicy<T>& poli
   EXTERN template std::vector<T> discounted_state_visitation(const TabularMdp&, const SoftmaxPolicy<T>&, double); \
   EXTERN template T trajectory_kl(const TabularMdp&, const SoftmaxPolicy<T>&, const SoftmaxPolicy<T>&); \
   EXTERN template T importance_weight_moment(const TabularMdp&, const SoftmaxPolicy<T>&, const SoftmaxPolicy<T>&, double); \
-  EXTERN template ReinforceMoments<T> reinforce_moments(const TabularMdp&, const SoftmaxPolicy<T>&, double);
+  EXTERN template ReinforceMoments<T> reinforce_moments(const TabularMdp&, const SoftmaxPolicy<T>&, double); \
+  EXTERN template T score_product_moment(const TabularMdp&, const SoftmaxPolicy<T>&, const SoftmaxPolicy<T>&,   \
+                                         const SoftmaxPolicy<T>&, const SoftmaxPolicy<T>&, double, double);
 
 MDNPG_EXACT_DECLARE(double, extern)
 MDNPG_EXACT_DECLARE(long double, extern)

@@ -459,6 +459,106 @@ ReinforceMoments<T> reinforce_moments(const TabularMdp& mdp, const SoftmaxPolicy
 }
 
 template <class T>
+T score_product_moment(const TabularMdp& mdp, const SoftmaxPolicy<T>& theta, const SoftmaxPolicy<T>& theta_A,
+                       const SoftmaxPolicy<T>& theta_B, const SoftmaxPolicy<T>& theta_x, double k, double baseline) {
+  using std::exp;
+  for (const auto* p : {&theta, &theta_A, &theta_B, &theta_x}) detail::check_policy_fits(mdp, *p);
+  if (!std::isfinite(k) || !std::isfinite(baseline))
+    throw InvalidInput("score_product_moment", "k, baseline", "", format_value(k) + ", " + format_value(baseline), "finite");
+  const int S = mdp.num_states(), A = mdp.num_actions();
+  const std::size_t uS = detail::uz(S), d = detail::uz(theta.num_params());
+  if (static_cast<long long>(uS) * static_cast<long long>(d) > kMaxReinforceStateParams)
+    throw InvalidInput("score_product_moment", "S*d", "", std::to_string(uS * d),
+                       "S*d <= " + std::to_string(kMaxReinforceStateParams));
+  const auto t0 = policy_table(theta), tA = policy_table(theta_A), tB = policy_table(theta_B), tx = policy_table(theta_x);
+  const auto& param = theta.parametrization();
+  // Per state s at step h: a_j = E[W 1{s_h=s} R^j], bA_j = E[W 1 S_A R^j], bB_j likewise,
+  // c_j = E[W 1 S_A.S_B R^j], j = 0..2, W the running weight prod (pi_x/pi)^k.
+  struct M {
+    std::vector<T> a[3], c[3], bA[3], bB[3];
+    void init(std::size_t S_, std::size_t d_) {
+      for (int j = 0; j < 3; ++j) {
+        a[j].assign(S_, T(0.0));
+        c[j].assign(S_, T(0.0));
+        bA[j].assign(S_ * d_, T(0.0));
+        bB[j].assign(S_ * d_, T(0.0));
+      }
+    }
+  } cur, nxt;
+  cur.init(uS, d);
+  for (std::size_t s = 0; s < uS; ++s) cur.a[0][s] = T(mdp.initial_distribution()[s]);
+  const auto gp = detail::gamma_powers<T>(mdp.gamma(), mdp.horizon());
+  std::vector<T> pA, pB, XA[3], XB[3];
+  for (int j = 0; j < 3; ++j) {
+    XA[j].resize(d);
+    XB[j].resize(d);
+  }
+  const T kk(k);
+  for (int h = 0; h < mdp.horizon(); ++h) {
+    nxt.init(uS, d);
+    for (int s = 0; s < S; ++s) {
+      const std::size_t us = detail::uz(s);
+      if (cur.a[0][us] == T(0.0) && cur.a[1][us] == T(0.0) && cur.a[2][us] == T(0.0)) continue;
+      const auto I = param.support(s);
+      pA.resize(I.size());
+      pB.resize(I.size());
+      for (int a = 0; a < A; ++a) {
+        theta_A.local_score(s, a, tA.pi_row(s), pA.data());
+        theta_B.local_score(s, a, tB.pi_row(s), pB.data());
+        const T wpol = t0.pi_row(s)[a] * exp(kk * (tx.log_pi_row(s)[a] - t0.log_pi_row(s)[a]));
+        T Y[3], ab(0.0);
+        for (std::size_t i = 0; i < I.size(); ++i) ab += pA[i] * pB[i];
+        for (int j = 0; j < 3; ++j) {
+          const T* bAj = cur.bA[j].data() + us * d;
+          const T* bBj = cur.bB[j].data() + us * d;
+          std::copy(bAj, bAj + d, XA[j].begin());
+          std::copy(bBj, bBj + d, XB[j].begin());
+          // (S_A + psi_A).(S_B + psi_B) = S_A.S_B + psi_A.S_B + S_A.psi_B + psi_A.psi_B
+          T cross(0.0);
+          for (std::size_t i = 0; i < I.size(); ++i) {
+            XA[j][detail::uz(I[i])] += pA[i] * cur.a[j][us];
+            XB[j][detail::uz(I[i])] += pB[i] * cur.a[j][us];
+            cross += pA[i] * bBj[I[i]] + pB[i] * bAj[I[i]];
+          }
+          Y[j] = cur.c[j][us] + cross + ab * cur.a[j][us];
+        }
+        for (auto e = mdp.row_begin(s, a); e < mdp.row_end(s, a); ++e) {
+          const std::size_t sn = detail::uz(mdp.next_state(e));
+          const T w = wpol * T(mdp.probability(e));
+          const T r = gp[detail::uz(h)] * T(mdp.reward(e)), r2 = r * r;
+          nxt.a[0][sn] += w * cur.a[0][us];
+          nxt.a[1][sn] += w * (cur.a[1][us] + r * cur.a[0][us]);
+          nxt.a[2][sn] += w * (cur.a[2][us] + T(2.0) * r * cur.a[1][us] + r2 * cur.a[0][us]);
+          nxt.c[0][sn] += w * Y[0];
+          nxt.c[1][sn] += w * (Y[1] + r * Y[0]);
+          nxt.c[2][sn] += w * (Y[2] + T(2.0) * r * Y[1] + r2 * Y[0]);
+          for (const auto& pair : {std::make_pair(&nxt.bA, &XA), std::make_pair(&nxt.bB, &XB)}) {
+            T* b0 = (*pair.first)[0].data() + sn * d;
+            T* b1 = (*pair.first)[1].data() + sn * d;
+            T* b2 = (*pair.first)[2].data() + sn * d;
+            const auto& X = *pair.second;
+            for (std::size_t i = 0; i < d; ++i) {
+              b0[i] += w * X[0][i];
+              b1[i] += w * (X[1][i] + r * X[0][i]);
+              b2[i] += w * (X[2][i] + T(2.0) * r * X[1][i] + r2 * X[0][i]);
+            }
+          }
+        }
+      }
+    }
+    std::swap(cur, nxt);
+  }
+  const T b(baseline);
+  T c0(0.0), c1(0.0), c2(0.0);
+  for (std::size_t s = 0; s < uS; ++s) {
+    c0 += cur.c[0][s];
+    c1 += cur.c[1][s];
+    c2 += cur.c[2][s];
+  }
+  return c2 - T(2.0) * b * c1 + b * b * c0;
+}
+
+template <class T>
 std::vector<T> value_hessian(const TabularMdp& mdp, const SoftmaxPolicy<T>& policy) {
   using D = Dual<T>;
   const std::size_t d = detail::uz(policy.num_params());
