@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "command.hpp"
+#include "mdnpg/core/baselines.hpp"
 #include "mdnpg/core/graph.hpp"
 #include "mdnpg/core/mdnpg.hpp"
 #include "mdnpg/core/trace.hpp"
@@ -32,11 +33,21 @@ struct RunOptions {
   core::MdnpgOptions mdnpg;
   std::string preconditioner = "damped";
   std::string csv, json_file, trace, trace_level = "summary";
+  bool sampled_fisher = false;
+  double entropy_weight = 0.01;  // lambda of entropy-pg (the paper reports none; see lib/BASELINES.md)
+  int epoch_length = 10, reference_batch = 10;  // SRVR-NPG m and N (our choice; lib/BASELINES.md)
+  int ppo_epochs = 10, ppo_trajectories = 8;    // Schulman et al. 2017's 10 epochs; K our choice
+  double ppo_clip = 0.2;                        // Schulman et al. 2017's eps
 };
+
 
 core::AgentModels build_models(const RunOptions& o) {
   core::AgentModels m;
-  if (o.env == "gridworld-multitask") {
+  if (o.env == "gridworld" || o.env == "gridworld-unit") {
+    if (o.agents != 1) throw InvalidInput("options", "--agents", "", std::to_string(o.agents), "1 for the single-agent gridworld");
+    m.mdps = {tabular::gridworld(tabular::gridworld_paper_map(), o.env == "gridworld" ? tabular::RewardScale::Paper : tabular::RewardScale::Unit)};
+    m.parametrization = tabular::SoftmaxParametrization::tabular(100, 4);
+  } else if (o.env == "gridworld-multitask") {
     if (o.agents != 5) throw InvalidInput("options", "--agents", "", std::to_string(o.agents), "5 for gridworld-multitask (one map per agent)");
     const auto mt = tabular::gridworld_multitask(o.rewards == "unit" ? tabular::RewardScale::Unit : tabular::RewardScale::Paper);
     m.mdps = mt.tasks();
@@ -54,7 +65,7 @@ core::AgentModels build_models(const RunOptions& o) {
     for (int i = 0; i < cm.num_agents(); ++i) m.mdps.push_back(cm.agent(i));
     m.parametrization = cm.parametrization();
   } else {
-    throw InvalidInput("options", "--env", "", printable(o.env), "one of gridworld-multitask, garnet-multitask, coop-nav");
+    throw InvalidInput("options", "--env", "", printable(o.env), "one of gridworld (n = 1), gridworld-unit (n = 1), gridworld-multitask, garnet-multitask, coop-nav");
   }
   if (o.horizon > 0)
     for (auto& x : m.mdps) x = x.with_horizon(o.horizon);
@@ -78,9 +89,14 @@ void apply_algorithm(RunOptions& o) {
     p.kind = PreconditionerKind::Identity;
   } else if (o.algorithm == "noisy-npg") {
     o.mdnpg.gradient = GradientSource::ExactPlusNoise;
+  } else if (o.algorithm == "entropy-pg" || o.algorithm == "centralized-pg" || o.algorithm == "centralized-npg" ||
+             o.algorithm == "srvr-npg" || o.algorithm == "ppo") {
+    // run by their own loops (lib/include/mdnpg/core/baselines.hpp)
   } else {
-    throw InvalidInput("options", "--algorithm", "", printable(o.algorithm), "one of mdnpg, mdpgt, exact-npg, exact-gt, noisy-npg");
+    throw InvalidInput("options", "--algorithm", "", printable(o.algorithm),
+                       "one of mdnpg, mdpgt, exact-npg, exact-gt, noisy-npg, entropy-pg, centralized-pg, centralized-npg, srvr-npg, ppo");
   }
+  o.mdnpg.sampled_fisher = o.sampled_fisher;
 }
 
 json record_json(const core::IterationRecord& r) {
@@ -122,6 +138,14 @@ Command make_run_command() {
     app.add_option("--clip", o.mdnpg.importance.clip, "clip omega at this value (default 0: off, as analysed)");
     app.add_option("--noise-sigma", o.mdnpg.noise_sigma, "sigma of noisy-npg's Gaussian gradient noise");
     app.add_option("--horizon", o.horizon, "override the models' horizon");
+    app.add_flag("--sampled-fisher", o.sampled_fisher, "H from the one-trajectory sampled Fisher (the paper's experiments)");
+    app.add_option("--threads", o.mdnpg.threads, "agents processed in parallel (results identical for any count)");
+    app.add_option("--entropy-weight", o.entropy_weight, "entropy-pg: lambda (default 0.01)");
+    app.add_option("--epoch-length", o.epoch_length, "srvr-npg: m (default 10)");
+    app.add_option("--reference-batch", o.reference_batch, "srvr-npg: N (default 10)");
+    app.add_option("--ppo-epochs", o.ppo_epochs, "ppo: epochs per iteration (default 10)");
+    app.add_option("--ppo-trajectories", o.ppo_trajectories, "ppo: trajectories per iteration (default 8)");
+    app.add_option("--ppo-clip", o.ppo_clip, "ppo: clip eps (default 0.2)");
     app.add_option("--seed", o.seed, "root seed (agent i uses its own derived stream)");
     app.add_option("--csv", o.csv, "write the per-iteration records as CSV");
     app.add_option("--json", o.json_file, "write configuration and records as JSON");
@@ -142,7 +166,9 @@ Command make_run_command() {
     spec.name = o.topology;
     spec.num_agents = static_cast<int>(models.mdps.size());
     spec.seed = o.seed;
-    const auto topo = graph::make_topology(spec);
+    // One agent: W = [1] (single-agent momentum NPG / PG, SRVR-NPG, PPO); otherwise the named graph.
+    const bool one = models.mdps.size() == 1;
+    const auto topo = graph::make_topology(one ? graph::TopologySpec{.name = "complete", .num_agents = 1} : spec);
     const auto scheme = graph::parse_weight_scheme(topo.fixed_scheme ? *topo.fixed_scheme : o.weights);
     const auto W = graph::mixing_matrix(topo.graph, scheme);
     core::validate(o.mdnpg, static_cast<int>(W.rows()));
@@ -160,8 +186,38 @@ Command make_run_command() {
                                                   models.parametrization->num_params(), static_cast<int>(W.rows()));
       ctl.on_iteration = [&trace](const core::IterationRecord& r, const core::IterationState& st) { trace->append(r, &st); };
     }
-    const auto res = core::run_mdnpg(models, comm, std::vector<double>(static_cast<std::size_t>(models.parametrization->num_params()), 0.0),
-                                     o.mdnpg, ctl);
+    const std::vector<double> theta0(static_cast<std::size_t>(models.parametrization->num_params()), 0.0);
+    core::MdnpgResult res;
+    const auto& mo = o.mdnpg;
+    if (o.algorithm == "entropy-pg") {
+      res = core::run_entropy_regularized_pg(models, comm, theta0,
+                                             {.step_size = mo.step_size, .entropy_weight = o.entropy_weight, .batch_size = mo.batch_size,
+                                              .iterations = mo.iterations, .baseline = mo.baseline, .seed = o.seed},
+                                             ctl);
+    } else if (o.algorithm == "centralized-pg" || o.algorithm == "centralized-npg") {
+      res = core::run_centralized_exact(models, theta0,
+                                        {.method = o.algorithm == "centralized-pg" ? core::CentralizedMethod::PolicyGradient
+                                                                                   : core::CentralizedMethod::NaturalPolicyGradient,
+                                         .step_size = mo.step_size, .iterations = mo.iterations, .preconditioner = mo.preconditioner},
+                                        ctl);
+    } else if (o.algorithm == "srvr-npg") {
+      res = core::run_srvr_npg(models, theta0,
+                               {.step_size = mo.step_size, .epoch_length = o.epoch_length, .reference_batch = o.reference_batch,
+                                .minibatch = mo.batch_size, .iterations = mo.iterations, .baseline = mo.baseline,
+                                .preconditioner = mo.preconditioner, .importance = mo.importance, .seed = o.seed},
+                               ctl);
+    } else if (o.algorithm == "ppo") {
+      core::PpoOptions po;
+      po.step_size = mo.step_size;
+      po.epochs = o.ppo_epochs;
+      po.num_trajectories = o.ppo_trajectories;
+      po.clip = o.ppo_clip;
+      po.iterations = mo.iterations;
+      po.seed = o.seed;
+      res = core::run_ppo_clip(models, theta0, po, ctl);
+    } else {
+      res = core::run_mdnpg(models, comm, theta0, o.mdnpg, ctl);
+    }
     if (tty) err << "\n";
     if (trace) trace->finish();
     // Everything computed: now write.
