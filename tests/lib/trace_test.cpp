@@ -32,6 +32,7 @@ Run run_with_trace(TraceLevel level, const std::string& name, bool finish = true
     w.append(rec, &st);
     r.states.push_back(st);
   };
+  ctl.exact_detail = level == TraceLevel::Exact;
   MdnpgOptions o;
   o.iterations = 8;
   o.seed = 5;
@@ -41,17 +42,22 @@ Run run_with_trace(TraceLevel level, const std::string& name, bool finish = true
 }
 
 TEST(TraceTest, RoundTripAtBothLevels) {
-  for (auto level : {TraceLevel::Summary, TraceLevel::Full}) {
-    const auto r = run_with_trace(level, level == TraceLevel::Full ? "full.trace" : "summary.trace");
+  for (auto level : {TraceLevel::Summary, TraceLevel::Full, TraceLevel::Exact}) {
+    const auto r = run_with_trace(level, "level" + std::to_string(static_cast<int>(level)) + ".trace");
     const auto t = read_trace(r.path);
     EXPECT_TRUE(t.complete);
     EXPECT_EQ(t.last_iteration, 8);
     ASSERT_EQ(t.rows.size(), 9u);
     for (std::size_t k = 0; k < t.rows.size(); ++k) EXPECT_EQ(t.rows[k], trace_values(r.res.records[k]));  // bit-exact
-    if (level == TraceLevel::Full) {
+    if (level != TraceLevel::Summary) {
       ASSERT_EQ(t.states.size(), 9u);
       EXPECT_EQ(t.states[4].theta, r.states[4].theta);
       EXPECT_EQ(t.states[4].y, r.states[4].y);
+    }
+    if (level == TraceLevel::Exact) {
+      EXPECT_EQ(t.states[4].exact.agent, r.states[4].exact.agent);
+      EXPECT_EQ(t.states[4].exact.expected_next_tracking_error, r.states[4].exact.expected_next_tracking_error);
+      EXPECT_GT(t.states[4].exact.agent(0, 2), 0.0);  // Var(g) > 0
     }
     EXPECT_NE(trace_to_csv(t).find("consensus_error"), std::string::npos);
     std::filesystem::remove(r.path);

@@ -150,8 +150,10 @@ Command make_run_command() {
     app.add_option("--csv", o.csv, "write the per-iteration records as CSV");
     app.add_option("--json", o.json_file, "write configuration and records as JSON");
     app.add_option("--trace", o.trace, "write a binary trace as the run goes (mdnpg trace FILE exports it)");
-    app.add_option("--trace-level", o.trace_level, "summary (scalars) or full (also theta^t, v^t, y^{t+1}, d^t)")
-        ->check(CLI::IsMember({"summary", "full"}));
+    app.add_option("--trace-level", o.trace_level,
+                   "summary (scalars), full (also theta^t, v^t, y^{t+1}, d^t) or exact (also the exact gradients, Fisher "
+                   "spectra, Var(g_i), Var(omega), conditional moments of v and E[tracking|F_t]; costly)")
+        ->check(CLI::IsMember({"summary", "full", "exact"}));
     std::vector<std::string> rev(args.rbegin(), args.rend());
     try {
       app.parse(rev);
@@ -182,7 +184,11 @@ Command make_run_command() {
     json cfg0 = {{"env", o.env}, {"algorithm", o.algorithm}, {"topology", topo.description}, {"seed", o.seed}};
     std::unique_ptr<core::TraceWriter> trace;
     if (!o.trace.empty()) {
-      trace = std::make_unique<core::TraceWriter>(o.trace, cfg0, o.trace_level == "full" ? core::TraceLevel::Full : core::TraceLevel::Summary,
+      const auto level = o.trace_level == "exact" ? core::TraceLevel::Exact
+                         : o.trace_level == "full" ? core::TraceLevel::Full
+                                                   : core::TraceLevel::Summary;
+      ctl.exact_detail = level == core::TraceLevel::Exact;
+      trace = std::make_unique<core::TraceWriter>(o.trace, cfg0, level,
                                                   models.parametrization->num_params(), static_cast<int>(W.rows()));
       ctl.on_iteration = [&trace](const core::IterationRecord& r, const core::IterationState& st) { trace->append(r, &st); };
     }

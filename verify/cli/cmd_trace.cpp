@@ -32,7 +32,7 @@ Command make_trace_command() {
       return kExitOk;
     }
     out << "trace: " << t.rows.size() << " iterations (" << (t.complete ? "complete" : "INCOMPLETE") << "), level "
-        << (t.level == core::TraceLevel::Full ? "full" : "summary") << ", d = " << t.d << ", n = " << t.n << "\n"
+        << (t.level == core::TraceLevel::Exact ? "exact" : t.level == core::TraceLevel::Full ? "full" : "summary") << ", d = " << t.d << ", n = " << t.n << "\n"
         << "config: " << t.config.dump() << "\n";
     return kExitOk;
   };

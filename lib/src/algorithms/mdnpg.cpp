@@ -3,6 +3,7 @@
 #include <cmath>
 #include <thread>
 
+#include "mdnpg/core/conditional_moments.hpp"
 #include "mdnpg/core/sampling.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/exact.hpp"
@@ -135,7 +136,11 @@ class Runner {
       comm_.mix(Theta_next);
       res.records.push_back(record(t, Theta, Theta_next, V, Y, D, G, omegas));
       if (ctl.keep_iterates) res.theta_history.push_back(Theta);
-      if (ctl.on_iteration) ctl.on_iteration(res.records.back(), IterationState{t, Theta, V, Y, D});
+      if (ctl.on_iteration) {
+        IterationState st{t, Theta, V, Y, D, {}};
+        if (ctl.exact_detail) st.exact = detail(Theta, Theta_next, V, Y, G, an);
+        ctl.on_iteration(res.records.back(), st);
+      }
       if (ctl.progress) ctl.progress(t, o_.iterations);
       if (t == o_.iterations) {
         res.theta_final = Theta_next;
@@ -155,6 +160,64 @@ class Runner {
     }
     res.completed_iterations = static_cast<int>(res.records.size());
     return res;
+  }
+
+  IterationState::ExactDetail detail(const MatrixXd& Theta, const MatrixXd& Theta_next, const MatrixXd& V, const MatrixXd& Y,
+                                     const MatrixXd& G, const std::vector<tabular::ExactAnalysis<double>>& an) const {
+    IterationState::ExactDetail e;
+    e.grad_local = G;
+    e.grad_global.resize(d_, n_);
+    e.agent.resize(n_, kAgentDetailColumns);
+    MatrixXd M(d_, n_);
+    std::vector<double> trcov(static_cast<std::size_t>(n_));
+    const bool moments = o_.gradient == GradientSource::Reinforce && o_.importance.clip == 0;
+    parallel_for(n_, o_.threads, [&](int i) {
+      set_col(e.grad_global, i, global(col(Theta, i)).second);
+      const auto& mdp = m_.mdps[static_cast<std::size_t>(i)];
+      const auto p = policy(Theta, i), p_next = policy(Theta_next, i);
+      const auto F = an[static_cast<std::size_t>(i)].fisher.blocks.empty()
+                         ? tabular::fisher_information_horizon_averaged(mdp, p)
+                         : an[static_cast<std::size_t>(i)].fisher;
+      double lmin = INFINITY, lmax = -INFINITY;
+      if (F.disjoint) {
+        for (const auto& b : F.blocks) {
+          const auto k = static_cast<Eigen::Index>(b.index.size());
+          const Eigen::SelfAdjointEigenSolver<MatrixXd> es(
+              Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(b.matrix.data(), k, k),
+              Eigen::EigenvaluesOnly);
+          lmin = std::min(lmin, es.eigenvalues().minCoeff());
+          lmax = std::max(lmax, es.eigenvalues().maxCoeff());
+        }
+        // Parameters in no block (none for exact Fisher blocks of every state) would add eigenvalue 0.
+      } else {
+        const auto Fd = F.to_dense();
+        const Eigen::SelfAdjointEigenSolver<MatrixXd> es(
+            Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(Fd.data(), d_, d_),
+            Eigen::EigenvaluesOnly);
+        lmin = es.eigenvalues().minCoeff();
+        lmax = es.eigenvalues().maxCoeff();
+      }
+      e.agent(i, 0) = lmin;
+      e.agent(i, 1) = lmax;
+      e.agent(i, 2) = tabular::reinforce_moments(mdp, p, o_.baseline).variance;
+      e.agent(i, 3) = tabular::importance_weight_moment(mdp, p_next, p, 2.0) - 1.0;
+      if (moments) {
+        const auto cm = momentum_conditional_moments(mdp, p, p_next, col(V, i), o_.momentum, o_.baseline);
+        set_col(M, i, cm.mean);
+        trcov[static_cast<std::size_t>(i)] = cm.trace_covariance;
+        e.agent(i, 4) = cm.trace_covariance;
+        e.agent(i, 5) = cm.expected_increment2;
+        e.agent(i, 6) = cm.expected_error2;
+      } else {
+        e.agent(i, 4) = e.agent(i, 5) = e.agent(i, 6) = NAN;
+      }
+    });
+    const VectorXd tb_next = Theta_next.rowwise().mean();
+    e.value_at_mean_next = global(std::vector<double>(tb_next.data(), tb_next.data() + d_)).first;
+    const auto* W = comm_.mixing_matrix();
+    // y^{t+2} = W (y^{t+1} - v^t + v^{t+1}): C = y^{t+1} - v^t, U_i = v_i^{t+1} (B12).
+    e.expected_next_tracking_error = (moments && W) ? expected_mixed_consensus_error(MatrixXd(*W), Y - V, M, trcov) : NAN;
+    return e;
   }
 
   IterationRecord record(int t, const MatrixXd& Theta, const MatrixXd& Theta_next, const MatrixXd& V, const MatrixXd& Y,

@@ -44,7 +44,7 @@ TraceWriter::TraceWriter(const std::string& path, const nlohmann::json& config, 
   if (!f_) throw InvalidInput(path, "trace file", "", "cannot be created", "a writable path");
   const std::uint32_t one = 1;
   const bool little = *reinterpret_cast<const unsigned char*>(&one) == 1;
-  const nlohmann::json h = {{"config", config}, {"columns", trace_columns()}, {"level", level == TraceLevel::Full ? "full" : "summary"},
+  const nlohmann::json h = {{"config", config}, {"columns", trace_columns()}, {"level", level == TraceLevel::Exact ? "exact" : level == TraceLevel::Full ? "full" : "summary"},
                             {"d", d}, {"n", n}, {"byte_order", little ? "little" : "big"}};
   const std::string hs = h.dump();
   f_.write(kMagic, 8);
@@ -57,13 +57,23 @@ TraceWriter::TraceWriter(const std::string& path, const nlohmann::json& config, 
 void TraceWriter::append(const IterationRecord& r, const IterationState* state) {
   std::string payload;
   for (double x : trace_values(r)) put(payload, x);
-  if (level_ == TraceLevel::Full) {
+  if (level_ != TraceLevel::Summary) {
     if (!state || state->theta.rows() != d_ || state->theta.cols() != n_)
       throw InvalidInput(path_, "trace state", "", "missing or of the wrong size", "d x n matrices at level full");
     put_matrix(payload, state->theta);
     put_matrix(payload, state->v);
     put_matrix(payload, state->y);
     put_matrix(payload, state->d);
+  }
+  if (level_ == TraceLevel::Exact) {
+    const auto& e = state->exact;
+    if (e.grad_local.rows() != d_ || e.grad_global.cols() != n_ || e.agent.rows() != n_)
+      throw InvalidInput(path_, "trace exact detail", "", "missing", "RunControl::exact_detail at level exact");
+    put_matrix(payload, e.grad_local);
+    put_matrix(payload, e.grad_global);
+    put_matrix(payload, e.agent);
+    put(payload, e.value_at_mean_next);
+    put(payload, e.expected_next_tracking_error);
   }
   std::string block("ITER");
   put(block, static_cast<std::uint64_t>(payload.size()));
@@ -97,7 +107,8 @@ Trace read_trace(const std::string& path) {
   try {
     h = nlohmann::json::parse(all.substr(12, len));
     t.config = h.at("config");
-    t.level = h.at("level").get<std::string>() == "full" ? TraceLevel::Full : TraceLevel::Summary;
+    const auto lv = h.at("level").get<std::string>();
+    t.level = lv == "exact" ? TraceLevel::Exact : lv == "full" ? TraceLevel::Full : TraceLevel::Summary;
     t.d = h.at("d").get<int>();
     t.n = h.at("n").get<int>();
     if (h.at("columns").get<std::vector<std::string>>() != trace_columns())
@@ -107,7 +118,9 @@ Trace read_trace(const std::string& path) {
   }
   const std::size_t ncol = trace_columns().size();
   const std::size_t mat = static_cast<std::size_t>(t.d) * static_cast<std::size_t>(t.n);
-  const std::size_t expect = (ncol + (t.level == TraceLevel::Full ? 4 * mat : 0)) * sizeof(double);
+  const std::size_t exact_len = 2 * mat + static_cast<std::size_t>(t.n) * kAgentDetailColumns + 2;
+  const std::size_t expect =
+      (ncol + (t.level != TraceLevel::Summary ? 4 * mat : 0) + (t.level == TraceLevel::Exact ? exact_len : 0)) * sizeof(double);
   std::size_t pos = 12 + len;
   while (pos < all.size()) {
     if (all.size() - pos >= 12 && all.compare(pos, 4, "DONE") == 0) {
@@ -134,14 +147,22 @@ Trace read_trace(const std::string& path) {
                          "an intact block (the file is corrupted)");
     std::vector<double> row(ncol);
     std::memcpy(row.data(), p, ncol * sizeof(double));
-    if (t.level == TraceLevel::Full) {
+    if (t.level != TraceLevel::Summary) {
       IterationState st;
       st.t = static_cast<int>(row[0]);
-      const double* m = reinterpret_cast<const double*>(p + ncol * sizeof(double));
-      Eigen::MatrixXd* out[4] = {&st.theta, &st.v, &st.y, &st.d};
-      for (int k = 0; k < 4; ++k) {
-        out[k]->resize(t.d, t.n);
-        std::memcpy(out[k]->data(), m + static_cast<std::size_t>(k) * mat, mat * sizeof(double));
+      const char* m = p + ncol * sizeof(double);
+      const auto take = [&m](Eigen::MatrixXd& M, Eigen::Index r, Eigen::Index c) {
+        M.resize(r, c);
+        std::memcpy(M.data(), m, static_cast<std::size_t>(r * c) * sizeof(double));
+        m += static_cast<std::size_t>(r * c) * sizeof(double);
+      };
+      for (Eigen::MatrixXd* M : {&st.theta, &st.v, &st.y, &st.d}) take(*M, t.d, t.n);
+      if (t.level == TraceLevel::Exact) {
+        take(st.exact.grad_local, t.d, t.n);
+        take(st.exact.grad_global, t.d, t.n);
+        take(st.exact.agent, t.n, kAgentDetailColumns);
+        std::memcpy(&st.exact.value_at_mean_next, m, 8);
+        std::memcpy(&st.exact.expected_next_tracking_error, m + 8, 8);
       }
       t.states.push_back(std::move(st));
     }

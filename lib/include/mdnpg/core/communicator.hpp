@@ -15,6 +15,8 @@ class Communicator {
   virtual int num_agents() const = 0;
   /// X <- (W (x) I_d) X, i.e. column i becomes sum_j W_ij X_j.
   virtual void mix(Eigen::MatrixXd& X) const = 0;
+  /// W itself where this process knows it (for exact conditional moments, CHECKLIST B12), else null.
+  virtual const Eigen::SparseMatrix<double, Eigen::RowMajor>* mixing_matrix() const { return nullptr; }
 };
 
 /// All agents in this process; W stored sparsely (the graph's support).
@@ -25,6 +27,7 @@ class InProcessCommunicator final : public Communicator {
   int num_agents() const override { return static_cast<int>(W_.rows()); }
   void mix(Eigen::MatrixXd& X) const override { X = (X * W_.transpose()).eval(); }
   const Eigen::SparseMatrix<double, Eigen::RowMajor>& W() const { return W_; }
+  const Eigen::SparseMatrix<double, Eigen::RowMajor>* mixing_matrix() const override { return &W_; }
 
  private:
   Eigen::SparseMatrix<double, Eigen::RowMajor> W_;

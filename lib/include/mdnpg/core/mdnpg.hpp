@@ -82,7 +82,20 @@ struct IterationRecord {
 struct IterationState {
   int t = 0;
   Eigen::MatrixXd theta, v, y, d;
+  /// Exact quantities of CHECKLIST §11 (only when RunControl::exact_detail is set; empty otherwise).
+  struct ExactDetail {
+    Eigen::MatrixXd grad_local;   ///< grad V_i(theta_i^t), d x n (gradtilde V)
+    Eigen::MatrixXd grad_global;  ///< grad V(theta_i^t) of V = mean_j V_j at each copy, d x n
+    double value_at_mean_next = 0;  ///< V(thetabar^{t+1})
+    /// Per agent i (rows), columns: lambda_min(F_i), lambda_max(F_i) (undamped, exact),
+    /// Var(g_i(.; theta_i^t)) (the path nu_i^2), Var(omega(.|theta_i^t, theta_i^{t+1})) under theta_i^{t+1},
+    /// and given F_t: tr Cov(v_i^{t+1}), E||v_i^{t+1} - v_i^t||^2, E||v_i^{t+1} - grad V_i(theta_i^{t+1})||^2.
+    Eigen::MatrixXd agent;          ///< n x 7
+    double expected_next_tracking_error = 0;  ///< E[||y^{t+2} - 1 (x) ybar^{t+2}||^2 | F_t] (B12)
+  };
+  ExactDetail exact;
 };
+inline constexpr int kAgentDetailColumns = 7;
 
 struct MdnpgResult {
   std::vector<IterationRecord> records;  ///< t = 0..T
@@ -94,6 +107,9 @@ struct MdnpgResult {
 
 struct RunControl {
   bool keep_iterates = false;  ///< keep every theta^t (the paper's output rule draws from them)
+  /// Compute IterationState::exact (costly: moment DPs per agent and iteration; for lemma checks
+  /// on small models). Needs the Reinforce gradient source without clipping for the moments of v.
+  bool exact_detail = false;
   std::function<void(int t, int T)> progress;  ///< called after each iteration (terminal display)
   /// Called after each iteration with its record and full state (traces are written from here,
   /// so an interrupted run has written every finished iteration).

@@ -5,8 +5,9 @@
 //
 // Layout (little-endian as written by this machine; the header records the byte order):
 //   "MDNPGTR1" | u32 header length | header JSON {config, columns, level, d, n}
-//   per iteration: "ITER" | u64 payload bytes | payload (f64 columns, then at level full the
-//                  d x n matrices theta^t, v^t, y^{t+1}, d^t, column-major) | u64 FNV-1a of payload
+//   per iteration: "ITER" | u64 payload bytes | payload (f64 columns; at level full the d x n
+//                  matrices theta^t, v^t, y^{t+1}, d^t, column-major; at level exact also grad_local,
+//                  grad_global (d x n), agent (n x 7), V(thetabar^{t+1}), E[tracking^{t+2}|F_t]) | u64 FNV-1a
 //   at the end:    "DONE" | u64 number of iteration blocks
 #pragma once
 
@@ -22,7 +23,9 @@
 
 namespace mdnpg::core {
 
-enum class TraceLevel { Summary, Full };
+/// Summary: the scalars of IterationRecord; Full: also theta^t, v^t, y^{t+1}, d^t; Exact: also the
+/// exact quantities of IterationState::ExactDetail (run with RunControl::exact_detail).
+enum class TraceLevel { Summary, Full, Exact };
 
 /// The summary columns of an IterationRecord, in file order.
 const std::vector<std::string>& trace_columns();
