@@ -187,3 +187,79 @@ TEST(MdnpgTest, InvalidOptionsAreRejected) {
 
 }  // namespace
 }  // namespace mdnpg::core
+
+#include "mdnpg/core/baselines.hpp"
+
+namespace mdnpg::core {
+namespace {
+
+TEST(MdnpgBaselinesTest, ExactGradientTrackingOnTheCompleteGraphIsCentralizedExactPg) {
+  // W = J/n from consensus, exact gradients, H = I: theta^{t+1} = theta^t + eta mean_j grad V_j(theta^t),
+  // which is centralized exact PG on V = mean_j V_j. The two loops share no code.
+  const int n = 3;
+  const auto m = tiny_multitask(n);
+  MdnpgOptions o;
+  o.gradient = GradientSource::Exact;
+  o.preconditioner.kind = PreconditionerKind::Identity;
+  o.iterations = 20;
+  o.step_size = 0.5;
+  const auto theta0 = test::random_theta(8, 12);
+  const auto gt = run_mdnpg(m, InProcessCommunicator(Eigen::MatrixXd::Constant(n, n, 1.0 / n)), theta0, o);
+  CentralizedExactOptions c;
+  c.method = CentralizedMethod::PolicyGradient;
+  c.step_size = 0.5;
+  c.iterations = 20;
+  const auto pg = run_centralized_exact(m, theta0, c);
+  // Mixing by J/n adds n-term averaging rounding per step (n u |theta| ~ 1e-15), over 20 steps
+  // of a map with Lipschitz constant 1 + eta L (L ~ 10 here): a few 1e-13.
+  for (std::size_t k = 0; k < 12; ++k) EXPECT_NEAR(gt.theta_final(static_cast<Eigen::Index>(k), 0), pg.theta_final(static_cast<Eigen::Index>(k), 0), 1e-11);
+  for (std::size_t t = 0; t < gt.records.size(); ++t)
+    EXPECT_NEAR(gt.records[t].value_at_mean, pg.records[t].value_at_mean, 1e-11);
+  // Negative control: the ring is not the complete graph; the iterates differ.
+  const auto ring = run_mdnpg(m, InProcessCommunicator(ring_W(3) * 0.5 + Eigen::MatrixXd::Identity(3, 3) * 0.5), theta0, o);
+  EXPECT_GT((ring.theta_final.col(0) - pg.theta_final.col(0)).norm(), 1e-6);
+}
+
+TEST(MdnpgBaselinesTest, ControlledNoiseHasTheStatedCovariance) {
+  // v_i^t = grad V_i(theta_i^t) + sigma xi: E||v - gradtilde V||^2 = n d sigma^2 per iteration. The
+  // average over T + 1 = 201 iterations of a chi-square with n d = 36 degrees of freedom (times
+  // sigma^2) has relative standard deviation sqrt(2 / (36 * 201)) = 1.7%; we allow 6 of them.
+  const auto m = tiny_multitask(3);
+  MdnpgOptions o;
+  o.gradient = GradientSource::ExactPlusNoise;
+  o.noise_sigma = 0.3;
+  o.iterations = 200;
+  o.seed = 4;
+  const auto r = run_mdnpg(m, InProcessCommunicator(ring_W(3)), std::vector<double>(12, 0.0), o);
+  double mean = 0;
+  for (const auto& rec : r.records) mean += rec.estimator_error / static_cast<double>(r.records.size());
+  EXPECT_NEAR(mean / (36 * 0.09), 1.0, 6 * 0.017);
+  // sigma = 0 is the exact mode, bit for bit.
+  o.noise_sigma = 0.0;
+  const auto z = run_mdnpg(m, InProcessCommunicator(ring_W(3)), std::vector<double>(12, 0.0), o);
+  o.gradient = GradientSource::Exact;
+  EXPECT_EQ(z.theta_final, run_mdnpg(m, InProcessCommunicator(ring_W(3)), std::vector<double>(12, 0.0), o).theta_final);
+  EXPECT_EQ(z.records.back().estimator_error, 0.0);
+}
+
+TEST(MdnpgBaselinesTest, OutputRuleDrawsUniformlyOverAgentsAndIterations) {
+  // The paper's theta_out is uniform over {theta_i^t}: the draw is a deterministic function of the
+  // seed, covers all (i, t), and its frequencies are uniform (chi-square over 3 x 4 cells, 12000
+  // draws: the statistic has mean 11 and sd sqrt(22) ~ 4.7; 40 is > 6 sd).
+  std::vector<int> count(12, 0);
+  for (std::uint64_t s = 0; s < 12000; ++s) {
+    const auto [i, t] = draw_output_index(3, 3, s);
+    ASSERT_GE(i, 0);
+    ASSERT_LT(i, 3);
+    ASSERT_GE(t, 0);
+    ASSERT_LE(t, 3);
+    ++count[static_cast<std::size_t>(t * 3 + i)];
+  }
+  double chi2 = 0;
+  for (int c : count) chi2 += (c - 1000.0) * (c - 1000.0) / 1000.0;
+  EXPECT_LT(chi2, 40.0);
+  EXPECT_EQ(draw_output_index(5, 100, 9), draw_output_index(5, 100, 9));
+}
+
+}  // namespace
+}  // namespace mdnpg::core

@@ -14,6 +14,7 @@
 #include "mdnpg/core/mdnpg.hpp"
 #include "mdnpg/core/trace.hpp"
 #include "mdnpg/tabular/environments.hpp"
+#include "mdnpg/tabular/exact.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "text_util.hpp"
 
@@ -181,6 +182,13 @@ Command make_run_command() {
       ctl.progress = [&err](int t, int T) {
         if (t % 10 == 0 || t == T) err << "\rmdnpg run: iteration " << t << " / " << T << std::flush;
       };
+    const bool own_loop = o.algorithm == "entropy-pg" || o.algorithm == "centralized-pg" || o.algorithm == "centralized-npg" ||
+                          o.algorithm == "srvr-npg" || o.algorithm == "ppo";
+    if (own_loop && o.trace_level == "exact")
+      throw InvalidInput("options", "--trace-level", "", "exact", "summary or full for " + o.algorithm + " (exact is for the MDNPG loop)");
+    // The paper's output rule: theta_out = theta_i^t with (i, t) uniform, drawn before the run.
+    const auto [out_i, out_t] = core::draw_output_index(static_cast<int>(W.rows()), o.mdnpg.iterations, o.seed);
+    std::vector<double> theta_out;
     json cfg0 = {{"env", o.env}, {"algorithm", o.algorithm}, {"topology", topo.description}, {"seed", o.seed}};
     std::unique_ptr<core::TraceWriter> trace;
     if (!o.trace.empty()) {
@@ -190,8 +198,11 @@ Command make_run_command() {
       ctl.exact_detail = level == core::TraceLevel::Exact;
       trace = std::make_unique<core::TraceWriter>(o.trace, cfg0, level,
                                                   models.parametrization->num_params(), static_cast<int>(W.rows()));
-      ctl.on_iteration = [&trace](const core::IterationRecord& r, const core::IterationState& st) { trace->append(r, &st); };
     }
+    ctl.on_iteration = [&, oi = out_i, ot = out_t](const core::IterationRecord& r, const core::IterationState& st) {
+      if (trace) trace->append(r, &st);
+      if (r.t == ot) theta_out.assign(st.theta.col(oi).data(), st.theta.col(oi).data() + st.theta.rows());
+    };
     const std::vector<double> theta0(static_cast<std::size_t>(models.parametrization->num_params()), 0.0);
     core::MdnpgResult res;
     const auto& mo = o.mdnpg;
@@ -264,6 +275,17 @@ Command make_run_command() {
     double avg = 0;
     for (const auto& r : res.records) avg += r.grad_norm2_avg / static_cast<double>(res.records.size());
     out << "E||grad V(theta_out)||^2 for this run (theta_out uniform over i and t, exact given the path): " << avg << "\n";
+    if (!theta_out.empty()) {
+      const tabular::SoftmaxPolicy<double> p(models.parametrization, theta_out);
+      double g2 = 0;
+      std::vector<double> g(theta_out.size(), 0.0);
+      for (const auto& mdp : models.mdps) {
+        const auto gi = tabular::policy_gradient(mdp, p);
+        for (std::size_t k = 0; k < g.size(); ++k) g[k] += gi[k] / static_cast<double>(models.mdps.size());
+      }
+      for (double x : g) g2 += x * x;
+      out << "theta_out drawn by the paper's rule: agent " << out_i << ", iteration " << out_t << ", ||grad V(theta_out)||^2 = " << g2 << "\n";
+    }
     return kExitOk;
   };
   return c;

@@ -11,6 +11,14 @@
 
 namespace mdnpg::core {
 namespace {
+
+/// The state a baseline reports per iteration: theta^t, and NaN for v, y, d, which these loops
+/// do not have (a trace at level full records them as NaN; level exact is for MDNPG's loop only).
+IterationState baseline_state(int t, const Eigen::MatrixXd& Theta) {
+  const Eigen::MatrixXd nan = Eigen::MatrixXd::Constant(Theta.rows(), Theta.cols(), std::numeric_limits<double>::quiet_NaN());
+  return IterationState{t, Theta, nan, nan, nan, {}};
+}
+
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using tabular::SoftmaxPolicy;
@@ -259,6 +267,7 @@ MdnpgResult run_entropy_regularized_pg(const AgentModels& models, const Communic
     r.mean_estimator_error = (G - Gex).rowwise().mean().squaredNorm();
     res.records.push_back(r);
     if (ctl.keep_iterates) res.theta_history.push_back(Theta);
+    if (ctl.on_iteration) ctl.on_iteration(res.records.back(), baseline_state(t, Theta));
     if (ctl.progress) ctl.progress(t, o.iterations);
     Theta = Theta_next;
   }
@@ -320,6 +329,7 @@ MdnpgResult run_centralized_exact(const AgentModels& models, const std::vector<d
     r.mean_estimator_error = 0;
     res.records.push_back(r);
     if (ctl.keep_iterates) res.theta_history.push_back(Theta);
+    if (ctl.on_iteration) ctl.on_iteration(res.records.back(), baseline_state(t, Theta));
     if (ctl.progress) ctl.progress(t, o.iterations);
     Theta = Theta_next;
   }
@@ -397,6 +407,7 @@ MdnpgResult run_srvr_npg(const AgentModels& models, const std::vector<double>& t
     r.omega_mean = omega;
     res.records.push_back(r);
     if (ctl.keep_iterates) res.theta_history.push_back(Theta);
+    if (ctl.on_iteration) ctl.on_iteration(res.records.back(), baseline_state(t, Theta));
     if (ctl.progress) ctl.progress(t, o.iterations);
     p_prev = p;
     Theta = Theta_next;
@@ -488,6 +499,7 @@ MdnpgResult run_ppo_clip(const AgentModels& models, const std::vector<double>& t
     const MatrixXd D = (Theta_next - Theta) / o.step_size;
     res.records.push_back(common_record(models, t, Theta, Theta_next, D, o.step_size));
     if (ctl.keep_iterates) res.theta_history.push_back(Theta);
+    if (ctl.on_iteration) ctl.on_iteration(res.records.back(), baseline_state(t, Theta));
     if (ctl.progress) ctl.progress(t, o.iterations);
     Theta = Theta_next;
   }

@@ -259,6 +259,12 @@ class Runner {
 };
 }  // namespace
 
+std::pair<int, int> draw_output_index(int num_agents, int T, std::uint64_t seed) {
+  Rng rng(derive_seed(seed, 0xFFFFFFFFULL));  // a stream no agent uses
+  const auto k = rng.uniform_int(static_cast<std::uint64_t>(num_agents) * static_cast<std::uint64_t>(T + 1));
+  return {static_cast<int>(k % static_cast<std::uint64_t>(num_agents)), static_cast<int>(k / static_cast<std::uint64_t>(num_agents))};
+}
+
 void validate(const MdnpgOptions& o, int num_agents) {
   if (!(std::isfinite(o.step_size) && o.step_size > 0))
     throw InvalidInput("mdnpg", "step_size (eta)", "", format_value(o.step_size), "finite and > 0");

@@ -116,6 +116,10 @@ struct RunControl {
   std::function<void(const IterationRecord&, const IterationState&)> on_iteration;
 };
 
+/// The paper's output rule: theta_out uniform over {theta_i^t : i < n, t = 0..T}. Returns (i, t)
+/// drawn from its own stream of `seed` (independent of the agents' streams).
+std::pair<int, int> draw_output_index(int num_agents, int T, std::uint64_t seed);
+
 /// Runs MDNPG (or the baseline its options select) from theta^0 = theta0 for every agent.
 MdnpgResult run_mdnpg(const AgentModels& models, const Communicator& comm, const std::vector<double>& theta0,
                       const MdnpgOptions& options, const RunControl& control = {});

@@ -1,0 +1,78 @@
+"""mdnpg run and mdnpg trace from the command line: reproducibility (same seed, any thread count),
+the pinned exit codes for invalid options, traces (complete, interrupted, corrupted).
+
+Run as: python3 test_run_cli.py <path to mdnpg> <reference data dir>
+"""
+import os
+import subprocess
+import sys
+import tempfile
+
+MDNPG = sys.argv[1]
+passed, failed = 0, 0
+tmp = tempfile.mkdtemp(prefix="mdnpg-run-")
+
+
+def run(*args):
+    p = subprocess.run([MDNPG, *args], capture_output=True, text=True, timeout=600)
+    return p.returncode, p.stdout, p.stderr
+
+
+def check(name, cond, detail=""):
+    global passed, failed
+    if cond:
+        passed += 1
+    else:
+        failed += 1
+        print(f"FAIL {name}: {detail}")
+
+
+def read(path):
+    with open(path) as f:
+        return f.read()
+
+
+base = ["run", "--env", "garnet-multitask", "--iterations", "15", "--seed", "5"]
+a, b, c = (os.path.join(tmp, x) for x in ("a.csv", "b.csv", "c.csv"))
+rc1, _, e1 = run(*base, "--csv", a)
+rc2, _, e2 = run(*base, "--csv", b, "--threads", "2")
+rc3, _, e3 = run(*base[:-1], "6", "--csv", c)
+check("runs exit 0", rc1 == rc2 == rc3 == 0, e1 + e2 + e3)
+check("same seed, 1 vs 2 threads: identical CSV", read(a) == read(b))
+check("another seed differs", read(a).splitlines()[2:] != read(c).splitlines()[2:])
+
+for algo in ["mdpgt", "exact-npg", "exact-gt", "noisy-npg", "entropy-pg", "centralized-pg", "centralized-npg"]:
+    rc, out, err = run("run", "--env", "garnet-multitask", "--iterations", "3", "--algorithm", algo)
+    check(f"algorithm {algo} runs", rc == 0 and "theta_out" in out, err[:300])
+for algo in ["srvr-npg", "ppo", "mdnpg"]:
+    rc, out, err = run("run", "--env", "gridworld-unit", "--agents", "1", "--iterations", "3", "--algorithm", algo)
+    check(f"single-agent {algo} runs", rc == 0, err[:300])
+
+for args, what in [(["--momentum", "1.5"], "beta > 1"), (["--step-size", "-1"], "negative eta"),
+                   (["--algorithm", "nosuch"], "unknown algorithm"), (["--agents", "3"], "gridworld-multitask needs 5"),
+                   (["--batch", "0"], "B = 0"), (["--topology", "nosuch"], "unknown topology"),
+                   (["--trace-level", "weird"], "unknown trace level")]:
+    rc, out, err = run("run", "--iterations", "2", *args)
+    check(f"exit 2: {what}", rc == 2 and out == "" and err.strip() != "", f"rc={rc} err={err[:200]}")
+
+# Traces: complete, interrupted (cut in the middle of a block), corrupted.
+tr = os.path.join(tmp, "t.trace")
+rc, _, err = run(*base, "--trace", tr, "--trace-level", "full")
+rc2, out, err2 = run("trace", tr)
+check("trace complete", rc == 0 and rc2 == 0 and "16 iterations (complete)" in out, out + err2)
+data = open(tr, "rb").read()
+cut = os.path.join(tmp, "cut.trace")
+open(cut, "wb").write(data[: len(data) // 2])
+rc, out, err = run("trace", cut, "--csv", os.path.join(tmp, "cut.csv"))
+check("interrupted trace: warning and marked iteration", rc == 0 and "interrupted" in err and "INCOMPLETE" in read(os.path.join(tmp, "cut.csv")), err)
+bad = bytearray(data)
+bad[len(bad) // 2] ^= 0xFF
+badp = os.path.join(tmp, "bad.trace")
+open(badp, "wb").write(bytes(bad))
+rc, out, err = run("trace", badp)
+check("corrupted trace rejected with exit 2", rc == 2 and ("checksum" in err or "ITER" in err or "payload" in err), err)
+rc, out, err = run("trace", os.path.join(tmp, "missing.trace"))
+check("missing trace exit 2", rc == 2, err)
+
+print(f"{passed} passed, {failed} failed")
+sys.exit(1 if failed else 0)
