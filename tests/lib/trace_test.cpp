@@ -26,7 +26,7 @@ Run run_with_trace(TraceLevel level, const std::string& name, bool finish = true
   Eigen::MatrixXd W = Eigen::MatrixXd::Constant(3, 3, 1.0 / 3);
   Run r;
   r.path = (std::filesystem::temp_directory_path() / name).string();
-  TraceWriter w(r.path, {{"test", name}}, level, 6, 3);
+  TraceWriter w(r.path, {{"test", name}}, level, 6, 3, 4);
   RunControl ctl;
   ctl.on_iteration = [&](const IterationRecord& rec, const IterationState& st) {
     w.append(rec, &st);
@@ -53,9 +53,14 @@ TEST(TraceTest, RoundTripAtBothLevels) {
       ASSERT_EQ(t.states.size(), 9u);
       EXPECT_EQ(t.states[4].theta, r.states[4].theta);
       EXPECT_EQ(t.states[4].y, r.states[4].y);
+      ASSERT_EQ(t.states[4].trajectories.size(), 3u);
+      EXPECT_EQ(t.states[4].trajectories[2].states, r.states[4].trajectories[2].states);
+      EXPECT_EQ(t.states[4].trajectories[2].rewards, r.states[4].trajectories[2].rewards);
+      EXPECT_EQ(t.states[4].omega, r.states[4].omega);
     }
     if (level == TraceLevel::Exact) {
       EXPECT_EQ(t.states[4].exact.agent, r.states[4].exact.agent);
+      EXPECT_EQ(t.states[4].exact.grad_at_mean, r.states[4].exact.grad_at_mean);
       EXPECT_EQ(t.states[4].exact.expected_next_tracking_error, r.states[4].exact.expected_next_tracking_error);
       EXPECT_GT(t.states[4].exact.agent(0, 2), 0.0);  // Var(g) > 0
     }

@@ -197,7 +197,8 @@ Command make_run_command() {
                                                    : core::TraceLevel::Summary;
       ctl.exact_detail = level == core::TraceLevel::Exact;
       trace = std::make_unique<core::TraceWriter>(o.trace, cfg0, level,
-                                                  models.parametrization->num_params(), static_cast<int>(W.rows()));
+                                                  models.parametrization->num_params(), static_cast<int>(W.rows()),
+                                                  models.mdps[0].horizon());
     }
     ctl.on_iteration = [&, oi = out_i, ot = out_t](const core::IterationRecord& r, const core::IterationState& st) {
       if (trace) trace->append(r, &st);

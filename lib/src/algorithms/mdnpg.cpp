@@ -137,7 +137,8 @@ class Runner {
       res.records.push_back(record(t, Theta, Theta_next, V, Y, D, G, omegas));
       if (ctl.keep_iterates) res.theta_history.push_back(Theta);
       if (ctl.on_iteration) {
-        IterationState st{t, Theta, V, Y, D, {}};
+        IterationState st{t, Theta, V, Y, D, {}, omegas, {}};
+        if (o_.gradient == GradientSource::Reinforce) st.trajectories = last_tau_;
         if (ctl.exact_detail) st.exact = detail(Theta, Theta_next, V, Y, G, an);
         ctl.on_iteration(res.records.back(), st);
       }
@@ -212,6 +213,9 @@ class Runner {
         e.agent(i, 4) = e.agent(i, 5) = e.agent(i, 6) = NAN;
       }
     });
+    const VectorXd tb = Theta.rowwise().mean();
+    const auto gm = global(std::vector<double>(tb.data(), tb.data() + d_)).second;
+    e.grad_at_mean = Eigen::Map<const VectorXd>(gm.data(), d_);
     const VectorXd tb_next = Theta_next.rowwise().mean();
     e.value_at_mean_next = global(std::vector<double>(tb_next.data(), tb_next.data() + d_)).first;
     const auto* W = comm_.mixing_matrix();

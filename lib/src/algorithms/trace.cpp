@@ -1,6 +1,8 @@
 #include "mdnpg/core/trace.hpp"
 
+#include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "mdnpg/tabular/error.hpp"
 
@@ -39,13 +41,13 @@ std::vector<double> trace_values(const IterationRecord& r) {
           r.step_norm2, r.tracker_identity_residual, r.mean_update_identity_residual, r.omega_mean};
 }
 
-TraceWriter::TraceWriter(const std::string& path, const nlohmann::json& config, TraceLevel level, int d, int n)
-    : f_(path, std::ios::binary | std::ios::trunc), path_(path), level_(level), d_(d), n_(n) {
+TraceWriter::TraceWriter(const std::string& path, const nlohmann::json& config, TraceLevel level, int d, int n, int H)
+    : f_(path, std::ios::binary | std::ios::trunc), path_(path), level_(level), d_(d), n_(n), H_(H) {
   if (!f_) throw InvalidInput(path, "trace file", "", "cannot be created", "a writable path");
   const std::uint32_t one = 1;
   const bool little = *reinterpret_cast<const unsigned char*>(&one) == 1;
   const nlohmann::json h = {{"config", config}, {"columns", trace_columns()}, {"level", level == TraceLevel::Exact ? "exact" : level == TraceLevel::Full ? "full" : "summary"},
-                            {"d", d}, {"n", n}, {"byte_order", little ? "little" : "big"}};
+                            {"d", d}, {"n", n}, {"H", H}, {"byte_order", little ? "little" : "big"}};
   const std::string hs = h.dump();
   f_.write(kMagic, 8);
   const auto len = static_cast<std::uint32_t>(hs.size());
@@ -64,6 +66,15 @@ void TraceWriter::append(const IterationRecord& r, const IterationState* state) 
     put_matrix(payload, state->v);
     put_matrix(payload, state->y);
     put_matrix(payload, state->d);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (int i = 0; i < n_; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      put(payload, ui < state->omega.size() ? state->omega[ui] : nan);
+      const bool has = ui < state->trajectories.size() && static_cast<int>(state->trajectories[ui].actions.size()) == H_;
+      for (int h = 0; h <= H_; ++h) put(payload, has ? static_cast<double>(state->trajectories[ui].states[static_cast<std::size_t>(h)]) : nan);
+      for (int h = 0; h < H_; ++h) put(payload, has ? static_cast<double>(state->trajectories[ui].actions[static_cast<std::size_t>(h)]) : nan);
+      for (int h = 0; h < H_; ++h) put(payload, has ? state->trajectories[ui].rewards[static_cast<std::size_t>(h)] : nan);
+    }
   }
   if (level_ == TraceLevel::Exact) {
     const auto& e = state->exact;
@@ -71,6 +82,7 @@ void TraceWriter::append(const IterationRecord& r, const IterationState* state) 
       throw InvalidInput(path_, "trace exact detail", "", "missing", "RunControl::exact_detail at level exact");
     put_matrix(payload, e.grad_local);
     put_matrix(payload, e.grad_global);
+    put_matrix(payload, e.grad_at_mean);
     put_matrix(payload, e.agent);
     put(payload, e.value_at_mean_next);
     put(payload, e.expected_next_tracking_error);
@@ -111,6 +123,7 @@ Trace read_trace(const std::string& path) {
     t.level = lv == "exact" ? TraceLevel::Exact : lv == "full" ? TraceLevel::Full : TraceLevel::Summary;
     t.d = h.at("d").get<int>();
     t.n = h.at("n").get<int>();
+    t.H = h.at("H").get<int>();
     if (h.at("columns").get<std::vector<std::string>>() != trace_columns())
       throw InvalidInput(path, "trace header", "", "columns", "the columns of this mdnpg version");
   } catch (const nlohmann::json::exception& e) {
@@ -118,9 +131,11 @@ Trace read_trace(const std::string& path) {
   }
   const std::size_t ncol = trace_columns().size();
   const std::size_t mat = static_cast<std::size_t>(t.d) * static_cast<std::size_t>(t.n);
-  const std::size_t exact_len = 2 * mat + static_cast<std::size_t>(t.n) * kAgentDetailColumns + 2;
+  const std::size_t per_agent = 1 + 3 * static_cast<std::size_t>(t.H) + 1;  // omega, states, actions, rewards
+  const std::size_t full_len = 4 * mat + static_cast<std::size_t>(t.n) * per_agent;
+  const std::size_t exact_len = 2 * mat + static_cast<std::size_t>(t.d) + static_cast<std::size_t>(t.n) * kAgentDetailColumns + 2;
   const std::size_t expect =
-      (ncol + (t.level != TraceLevel::Summary ? 4 * mat : 0) + (t.level == TraceLevel::Exact ? exact_len : 0)) * sizeof(double);
+      (ncol + (t.level != TraceLevel::Summary ? full_len : 0) + (t.level == TraceLevel::Exact ? exact_len : 0)) * sizeof(double);
   std::size_t pos = 12 + len;
   while (pos < all.size()) {
     if (all.size() - pos >= 12 && all.compare(pos, 4, "DONE") == 0) {
@@ -157,9 +172,25 @@ Trace read_trace(const std::string& path) {
         m += static_cast<std::size_t>(r * c) * sizeof(double);
       };
       for (Eigen::MatrixXd* M : {&st.theta, &st.v, &st.y, &st.d}) take(*M, t.d, t.n);
+      Eigen::MatrixXd agents;
+      take(agents, static_cast<Eigen::Index>(per_agent), t.n);
+      for (int i = 0; i < t.n; ++i) {
+        st.omega.push_back(agents(0, i));
+        if (std::isnan(agents(1, i))) continue;
+        Trajectory tau;
+        for (int hh = 0; hh <= t.H; ++hh) tau.states.push_back(static_cast<int>(agents(1 + hh, i)));
+        for (int hh = 0; hh < t.H; ++hh) tau.actions.push_back(static_cast<int>(agents(2 + t.H + hh, i)));
+        for (int hh = 0; hh < t.H; ++hh) tau.rewards.push_back(agents(2 + 2 * t.H + hh, i));
+        st.trajectories.push_back(std::move(tau));
+      }
       if (t.level == TraceLevel::Exact) {
         take(st.exact.grad_local, t.d, t.n);
         take(st.exact.grad_global, t.d, t.n);
+        {
+          Eigen::MatrixXd g;
+          take(g, t.d, 1);
+          st.exact.grad_at_mean = g.col(0);
+        }
         take(st.exact.agent, t.n, kAgentDetailColumns);
         std::memcpy(&st.exact.value_at_mean_next, m, 8);
         std::memcpy(&st.exact.expected_next_tracking_error, m + 8, 8);

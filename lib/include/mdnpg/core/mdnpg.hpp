@@ -23,6 +23,7 @@
 #include "mdnpg/core/communicator.hpp"
 #include "mdnpg/core/estimators.hpp"
 #include "mdnpg/core/preconditioner.hpp"
+#include "mdnpg/core/sampling.hpp"
 #include "mdnpg/tabular/mdp.hpp"
 #include "mdnpg/tabular/policy.hpp"
 
@@ -82,10 +83,15 @@ struct IterationRecord {
 struct IterationState {
   int t = 0;
   Eigen::MatrixXd theta, v, y, d;
+  /// tau_i^t, the trajectory behind v_i^t (for t = 0 the first of the initial batch), per agent;
+  /// empty for the exact-gradient sources and for baselines.
+  std::vector<Trajectory> trajectories;
+  std::vector<double> omega;  ///< omega_i^t = omega(tau_i^t | theta_i^{t-1}, theta_i^t) (1 at t = 0)
   /// Exact quantities of CHECKLIST §11 (only when RunControl::exact_detail is set; empty otherwise).
   struct ExactDetail {
     Eigen::MatrixXd grad_local;   ///< grad V_i(theta_i^t), d x n (gradtilde V)
     Eigen::MatrixXd grad_global;  ///< grad V(theta_i^t) of V = mean_j V_j at each copy, d x n
+    Eigen::VectorXd grad_at_mean; ///< grad V(thetabar^t)
     double value_at_mean_next = 0;  ///< V(thetabar^{t+1})
     /// Per agent i (rows), columns: lambda_min(F_i), lambda_max(F_i) (undamped, exact),
     /// Var(g_i(.; theta_i^t)) (the path nu_i^2), Var(omega(.|theta_i^t, theta_i^{t+1})) under theta_i^{t+1},
