@@ -61,6 +61,8 @@ class Runner {
     }
     if (p.parametrization().kind() == tabular::PolicyKind::TabularSoftmax)
       return apply_preconditioner_tabular(tabular::policy_table(p), an.average_occupancy, y, o_.preconditioner);
+    if (p.parametrization().kind() == tabular::PolicyKind::ProductSoftmax)
+      return apply_preconditioner_product(p, an.average_occupancy, y, o_.preconditioner);
     return apply_preconditioner(an.fisher, y, o_.preconditioner);
   }
 

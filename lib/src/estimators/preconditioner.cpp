@@ -69,6 +69,27 @@ std::vector<double> apply_preconditioner(const tabular::BlockFisher<double>& F, 
   return out;
 }
 
+std::vector<double> apply_preconditioner_product(const tabular::SoftmaxPolicy<double>& policy, const std::vector<double>& c,
+                                                 const std::vector<double>& y, const PreconditionerOptions& o) {
+  validate(o);
+  if (o.kind == PreconditionerKind::Identity) return y;
+  const auto& par = policy.parametrization();
+  if (par.kind() != tabular::PolicyKind::ProductSoftmax)
+    throw InvalidInput("preconditioner", "policy", "", par.describe(), "a product softmax policy");
+  std::vector<double> out(y.size());
+  const int S = par.num_states();
+  for (std::size_t j = 0; j < par.agent_blocks().size(); ++j) {
+    const auto blk = par.agent_blocks()[j];
+    const int Aj = par.action_sizes()[j];
+    const auto b = policy.theta().begin() + blk.offset;
+    const auto agent = tabular::tabular_softmax<double>(S, Aj, std::vector<double>(b, b + blk.size));
+    const auto yb = std::vector<double>(y.begin() + blk.offset, y.begin() + blk.offset + blk.size);
+    const auto xb = apply_preconditioner_tabular(tabular::policy_table(agent), c, yb, o);
+    std::copy(xb.begin(), xb.end(), out.begin() + blk.offset);
+  }
+  return out;
+}
+
 std::vector<double> apply_preconditioner_tabular(const tabular::PolicyTable<double>& pi, const std::vector<double>& c,
                                                  const std::vector<double>& y, const PreconditionerOptions& o) {
   validate(o);

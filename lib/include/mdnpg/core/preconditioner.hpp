@@ -48,4 +48,12 @@ std::vector<double> apply_preconditioner_tabular(const tabular::PolicyTable<doub
 std::vector<double> apply_preconditioner_dense(const tabular::BlockFisher<double>& F, const std::vector<double>& y,
                                                const PreconditionerOptions& o);
 
+/// d = H y in closed form for the product softmax of collaborative RL: by Lemma `lemma: FIM` the
+/// Fisher matrix is block diagonal over agents j (and states), F = blockdiag_{j,s} c_s (diag
+/// pi_j(.|s) - pi_j pi_j^T) with pi_j agent j's own softmax, so H is the tabular closed form per
+/// agent block. (The lemma itself is checked, not assumed, in the tests: this equals the solve
+/// of the Fisher computed from the concatenated score.)
+std::vector<double> apply_preconditioner_product(const tabular::SoftmaxPolicy<double>& policy, const std::vector<double>& c,
+                                                 const std::vector<double>& y, const PreconditionerOptions& o);
+
 }  // namespace mdnpg::core
