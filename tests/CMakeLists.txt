@@ -27,4 +27,9 @@ if(PROPERTY_TESTS)
   mdnpg_add_test(property_tests SOURCES ${PROPERTY_TESTS} DEPS mdnpg::core mdnpg::tabular LABELS property)
 endif()
 
+file(GLOB CHECK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/proofs_checks/*_test.cpp)
+if(CHECK_TESTS)
+  mdnpg_add_test(check_tests SOURCES ${CHECK_TESTS} DEPS mdnpg::proofs_checks LABELS unit)
+endif()
+
 add_subdirectory(cli)

@@ -1,0 +1,19 @@
+// `eig of H` (after Assumption `assumption 4`): 1/G I <= H_i^t <= 1/mu_F I, resting on
+// ||F(theta)|| <= G; checked as lambda_max(F_i(theta_i^t)) <= G from the exact Fisher (`def fim`)
+// of every agent at every iterate, and, for the damped preconditioner, lambda_max(F) + eps <= G
+// (the lower eigenvalue bound of H = (F + eps I)^{-1} the proofs use).
+#include "mdnpg/proofs_checks/checks.hpp"
+
+namespace mdnpg::proofs_checks {
+
+std::vector<CheckResult> check_eig_of_h(const RunInstance& r, const PaperConstants& c) {
+  std::vector<CheckResult> out;
+  for (const auto& st : r.states)
+    for (Eigen::Index i = 0; i < st.exact.agent.rows(); ++i)
+      out.push_back(check_le("eig of H", "lambda_max(F_i) + eps <= G, so 1/G <= eig(H_i) <= 1/mu_F",
+                             st.exact.agent(i, 1) + c.mu_F, c.G, -1,
+                             r.description + "; t = " + std::to_string(st.t) + ", agent " + std::to_string(i)));
+  return out;
+}
+
+}  // namespace mdnpg::proofs_checks

@@ -1,0 +1,27 @@
+#include <cmath>
+
+#include "mdnpg/proofs_checks/checks.hpp"
+
+namespace mdnpg::proofs_checks {
+
+CheckSummary summarize(const std::vector<CheckResult>& results) {
+  CheckSummary s;
+  if (results.empty()) return s;
+  s.label = results[0].label;
+  s.equation = results[0].equation;
+  s.kind = results[0].kind;
+  s.worst_ratio = -INFINITY;
+  for (const auto& r : results) {
+    ++s.evaluated;
+    if (r.verdict == Verdict::Fails) ++s.violations;
+    const double score = r.kind == CheckKind::Identity ? (r.tolerance > 0 ? std::abs(r.lhs - r.rhs) / r.tolerance : 0) : r.ratio;
+    if (score > s.worst_ratio || std::isnan(score)) {
+      s.worst_ratio = score;
+      s.worst = r;
+    }
+  }
+  s.verdict = s.violations > 0 ? Verdict::Fails : s.worst.verdict;
+  return s;
+}
+
+}  // namespace mdnpg::proofs_checks

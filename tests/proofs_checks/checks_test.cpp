@@ -1,0 +1,78 @@
+// The first proof checks on real runs, each with a negative control: an input that breaks the
+// statement's premise (or a wrong constant) must make it fail.
+#include <gtest/gtest.h>
+
+#include "mdnpg/proofs_checks/checks.hpp"
+#include "support/models.hpp"
+
+namespace mdnpg::proofs_checks {
+namespace {
+
+core::AgentModels tiny(int n) {
+  core::AgentModels m;
+  for (int i = 0; i < n; ++i) m.mdps.push_back(test::random_tiny_mdp(300 + static_cast<std::uint64_t>(i), {.S = 3, .A = 2, .H = 4, .gamma = 0.9}));
+  m.parametrization = tabular::SoftmaxParametrization::tabular(3, 2);
+  return m;
+}
+
+Eigen::MatrixXd ring(int n) {
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    W(i, i) += 1.0 / 3;
+    W(i, (i + 1) % n) += 1.0 / 3;
+    W(i, (i + n - 1) % n) += 1.0 / 3;
+  }
+  return W;
+}
+
+RunInstance instance(const Eigen::MatrixXd& W, double eta = 0.05) {
+  core::MdnpgOptions o;
+  o.iterations = 12;
+  o.step_size = eta;
+  o.seed = 8;
+  o.preconditioner.damping = 0.1;
+  return make_run_instance(tiny(static_cast<int>(W.rows())), W, o, test::random_theta(3, 6), "tiny ring");
+}
+
+TEST(ChecksTest, StatementsHoldOnAPaperConformingRun) {
+  const auto r = instance(ring(5));
+  const auto c = paper_constants(r);
+  EXPECT_NEAR(c.rho, 1.0 / 3 + 2.0 / 3 * std::cos(2 * M_PI / 5), 1e-14);  // ring closed form (n = 5)
+  EXPECT_EQ(c.G, 2.0);
+  for (const auto& res : {check_key_eq(r), check_average_tracking(r), check_eq_d(r, c), check_error_x(r, c),
+                          check_error_x2(r, c), check_eig_of_h(r, c)}) {
+    const auto s = summarize(res);
+    EXPECT_EQ(s.violations, 0) << s.label << ": " << s.worst.witness << " lhs " << s.worst.lhs << " rhs " << s.worst.rhs;
+    EXPECT_GT(s.evaluated, 0);
+  }
+}
+
+TEST(ChecksTest, KeyEqFailsWithoutRowStochasticW) {
+  const auto r = instance(ring(5) * 1.05);  // W 1 = 1.05 * 1
+  EXPECT_GT(summarize(check_key_eq(r)).violations, 0);
+}
+
+TEST(ChecksTest, AverageTrackingFailsWithARowStochasticOnlyW) {
+  Eigen::MatrixXd W = ring(5);
+  W.row(0) << 0.8, 0.2, 0, 0, 0;  // rows sum to 1, columns do not
+  const auto r = instance(W);
+  EXPECT_GT(summarize(check_average_tracking(r)).violations, 0);
+  EXPECT_EQ(summarize(check_key_eq(r)).violations, 0);  // key eq needs only W 1 = 1
+}
+
+TEST(ChecksTest, WrongConstantsMakeThePathwiseBoundsFail) {
+  const auto r = instance(ring(5), 0.2);
+  auto c = paper_constants(r);
+  auto bad = c;
+  bad.mu_F = 100 * c.mu_F;  // pretend H has a much smaller upper eigenvalue bound
+  EXPECT_GT(summarize(check_eq_d(r, bad)).violations, 0);
+  bad = c;
+  bad.rho = 0.0;  // pretend the graph mixes perfectly
+  EXPECT_GT(summarize(check_error_x2(r, bad)).violations, 0);
+  bad = c;
+  bad.G = 0.05;
+  EXPECT_GT(summarize(check_eig_of_h(r, bad)).violations, 0);
+}
+
+}  // namespace
+}  // namespace mdnpg::proofs_checks
