@@ -60,8 +60,10 @@ CheckResult check_le(std::string label, std::string equation, double lhs, double
   r.lhs = lhs;
   r.rhs = rhs;
   r.slack = rhs - lhs;
-  r.ratio = safe_ratio(lhs, rhs);
   r.tolerance = tolerance >= 0 ? tolerance : 1e-12 * std::abs(rhs) + 1e-14;
+  // Both sides at rounding level (e.g. a consensus error after mixing by J/n, whose bound is 0):
+  // equality, ratio 1, rather than 0/0 or tiny/0 = inf.
+  r.ratio = (std::abs(rhs) <= r.tolerance && std::abs(lhs) <= r.tolerance) ? 1.0 : safe_ratio(lhs, rhs);
   r.witness = std::move(witness);
   if (!(lhs <= rhs + r.tolerance)) r.verdict = Verdict::Fails;
   else if (lhs > 0 && rhs >= 1e3 * lhs) r.verdict = Verdict::Vacuous;

@@ -76,3 +76,23 @@ TEST(ChecksTest, WrongConstantsMakeThePathwiseBoundsFail) {
 
 }  // namespace
 }  // namespace mdnpg::proofs_checks
+
+namespace mdnpg::proofs_checks {
+namespace {
+
+TEST(CheckResultTest, VerdictsAndRatios) {
+  EXPECT_EQ(check_le("x", "", 0.5, 1.0, -1, "").verdict, Verdict::Holds);
+  EXPECT_EQ(check_le("x", "", 1.0, 1.0, -1, "").verdict, Verdict::Tight);
+  EXPECT_EQ(check_le("x", "", 1e-4, 1.0, -1, "").verdict, Verdict::Vacuous);
+  EXPECT_EQ(check_le("x", "", 1.1, 1.0, -1, "").verdict, Verdict::Fails);
+  EXPECT_EQ(check_le("x", "", NAN, 1.0, -1, "").verdict, Verdict::Fails);  // NaN never passes
+  const auto z = check_le("x", "", 1e-30, 0.0, -1, "");                    // both at rounding level
+  EXPECT_EQ(z.ratio, 1.0);
+  EXPECT_EQ(z.verdict, Verdict::Tight);
+  EXPECT_EQ(check_identity("x", "", 1.0, 1.0 + 1e-16, 1e-15, "").verdict, Verdict::Holds);
+  EXPECT_EQ(check_identity("x", "", 1.0, 1.0 + 1e-14, 1e-15, "").verdict, Verdict::Fails);
+  EXPECT_EQ(check_identity("x", "", NAN, NAN, 1.0, "").verdict, Verdict::Fails);
+}
+
+}  // namespace
+}  // namespace mdnpg::proofs_checks
