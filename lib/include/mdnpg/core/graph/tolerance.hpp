@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <limits>
 
@@ -39,13 +40,18 @@ inline double dense_spectral(std::size_t n, double frobenius) {
 /// double: each row is a dot product of m = max stored entries per row (<= m u ||W||_inf |x|
 /// componentwise) and the mean is a pairwise sum of n terms (<= (log2 n + 1) u |x|); so the
 /// error is <= (m ||W||_inf + log2(n) + 2) u ||x||_2.
-double consensus_residual_error(std::size_t max_row_entries, double w_inf_norm, std::size_t n);
+inline double consensus_residual_error(std::size_t max_row_entries, double w_inf_norm, std::size_t n) {
+  double log2n = 0.0;
+  for (std::size_t k = n; k > 1; k >>= 1) log2n += 1.0;
+  return (static_cast<double>(max_row_entries) * std::max(w_inf_norm, 1.0) + log2n + 2.0) * kUnitRoundoff;
+}
 
 /// The contraction loop stops once the disagreement ||x - (mean x) 1|| falls below
 /// consensus_residual_error(...) ||x|| / sqrt(u): before that, the rounding share of every
-/// measured one-step ratio is <= sqrt(u) in numerator and denominator, so the ratio is exact to
-/// a relative 2 sqrt(u) + O(u). We allow 4 sqrt(u) (absolute, on ratios of size <= 1 -- the
-/// scale of rho for every W the paper considers).
-double consensus_ratio();
+/// measured one-step ratio is <= sqrt(u) in numerator and denominator, so a ratio r is exact to
+/// a relative 2 sqrt(u) + O(u). We allow 4 sqrt(u) max(1, r).
+inline double consensus_ratio(double ratio) {
+  return 4.0 * std::sqrt(kUnitRoundoff) * std::max(1.0, ratio);
+}
 
 }  // namespace mdnpg::graph::tol
