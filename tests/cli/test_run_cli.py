@@ -38,7 +38,9 @@ rc1, _, e1 = run(*base, "--csv", a)
 rc2, _, e2 = run(*base, "--csv", b, "--threads", "2")
 rc3, _, e3 = run(*base[:-1], "6", "--csv", c)
 check("runs exit 0", rc1 == rc2 == rc3 == 0, e1 + e2 + e3)
-check("same seed, 1 vs 2 threads: identical CSV", read(a) == read(b))
+# The first line records the configuration (which includes --threads); the data must be identical.
+check("same seed, 1 vs 2 threads: identical CSV", read(a).splitlines()[1:] == read(b).splitlines()[1:])
+check("the CSV records the configuration", '"threads":2' in read(b).splitlines()[0] and '"momentum":0.2' in read(b).splitlines()[0])
 check("another seed differs", read(a).splitlines()[2:] != read(c).splitlines()[2:])
 
 for algo in ["mdpgt", "exact-npg", "exact-gt", "noisy-npg", "entropy-pg", "centralized-pg", "centralized-npg"]:
@@ -48,12 +50,18 @@ for algo in ["srvr-npg", "ppo", "mdnpg"]:
     rc, out, err = run("run", "--env", "gridworld-unit", "--agents", "1", "--iterations", "3", "--algorithm", algo)
     check(f"single-agent {algo} runs", rc == 0, err[:300])
 
-for args, what in [(["--momentum", "1.5"], "beta > 1"), (["--step-size", "-1"], "negative eta"),
+for args, what in [(["--horizon", "-3"], "negative horizon"), (["--env", "garnet-multitask", "--rewards", "unit"], "rewards for garnet"),
+                   (["--momentum", "1.5"], "beta > 1"), (["--step-size", "-1"], "negative eta"),
                    (["--algorithm", "nosuch"], "unknown algorithm"), (["--agents", "3"], "gridworld-multitask needs 5"),
                    (["--batch", "0"], "B = 0"), (["--topology", "nosuch"], "unknown topology"),
                    (["--trace-level", "weird"], "unknown trace level")]:
     rc, out, err = run("run", "--iterations", "2", *args)
     check(f"exit 2: {what}", rc == 2 and out == "" and err.strip() != "", f"rc={rc} err={err[:200]}")
+
+# Options rejected by a baseline before its first iteration leave no trace file behind.
+nofile = os.path.join(tmp, "never.trace")
+rc, out, err = run("run", "--env", "gridworld", "--algorithm", "ppo", "--ppo-epochs", "0", "--trace", nofile)
+check("rejected baseline options: exit 2, no trace file", rc == 2 and not os.path.exists(nofile), err)
 
 # Traces: complete, interrupted (cut in the middle of a block), corrupted.
 tr = os.path.join(tmp, "t.trace")

@@ -26,7 +26,7 @@ Run run_with_trace(TraceLevel level, const std::string& name, bool finish = true
   Eigen::MatrixXd W = Eigen::MatrixXd::Constant(3, 3, 1.0 / 3);
   Run r;
   r.path = (std::filesystem::temp_directory_path() / name).string();
-  TraceWriter w(r.path, {{"test", name}}, level, 6, 3, 4);
+  TraceWriter w(r.path, {{"test", name}}, level, 6, 3, 4, 2);
   RunControl ctl;
   ctl.on_iteration = [&](const IterationRecord& rec, const IterationState& st) {
     w.append(rec, &st);
@@ -36,6 +36,7 @@ Run run_with_trace(TraceLevel level, const std::string& name, bool finish = true
   MdnpgOptions o;
   o.iterations = 8;
   o.seed = 5;
+  o.batch_size = 2;
   r.res = run_mdnpg(m, InProcessCommunicator(W), std::vector<double>(6, 0.0), o, ctl);
   if (finish) w.finish();
   return r;
@@ -57,6 +58,10 @@ TEST(TraceTest, RoundTripAtBothLevels) {
       EXPECT_EQ(t.states[4].trajectories[2].states, r.states[4].trajectories[2].states);
       EXPECT_EQ(t.states[4].trajectories[2].rewards, r.states[4].trajectories[2].rewards);
       EXPECT_EQ(t.states[4].omega, r.states[4].omega);
+      ASSERT_EQ(t.states[0].initial_batch.size(), 3u);  // the whole initial minibatch, B = 2 per agent
+      ASSERT_EQ(t.states[0].initial_batch[1].size(), 2u);
+      EXPECT_EQ(t.states[0].initial_batch[1][1].actions, r.states[0].initial_batch[1][1].actions);
+      EXPECT_EQ(t.states[0].trajectories[1].states, r.states[0].initial_batch[1][0].states);
     }
     if (level == TraceLevel::Exact) {
       EXPECT_EQ(t.states[4].exact.agent, r.states[4].exact.agent);

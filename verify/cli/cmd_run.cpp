@@ -28,8 +28,8 @@ struct RunOptions {
   std::string algorithm = "mdnpg";
   std::string topology = "ring";            // the paper's ring (Figure `fig: topology`)
   std::string weights = "uniform";          // 1/(deg + 1): the paper's ring W = (I + A)/3
-  int agents = 5;                           // the paper's n = 5
-  int horizon = 0;                          // 0: the model's (GridWorld H = 100)
+  int agents = 0;                           // 0: the environment's (paper's n = 5; coop-nav 3; gridworld 1)
+  int horizon = 0;                          // not given: the model's (GridWorld H = 100)
   std::uint64_t seed = 0;
   core::MdnpgOptions mdnpg;
   std::string preconditioner = "damped";
@@ -39,11 +39,16 @@ struct RunOptions {
   int epoch_length = 10, reference_batch = 10;  // SRVR-NPG m and N (our choice; lib/BASELINES.md)
   int ppo_epochs = 10, ppo_trajectories = 8;    // Schulman et al. 2017's 10 epochs; K our choice
   double ppo_clip = 0.2;                        // Schulman et al. 2017's eps
+  int coop_rows = 3, coop_cols = 3;             // the cooperative-navigation grid (tabular/environments.hpp)
 };
 
 
-core::AgentModels build_models(const RunOptions& o) {
+core::AgentModels build_models(RunOptions& o, bool horizon_given, bool rewards_given) {
   core::AgentModels m;
+  if (o.agents == 0) o.agents = o.env == "coop-nav" ? 3 : (o.env == "gridworld" || o.env == "gridworld-unit") ? 1 : 5;
+  if (rewards_given && o.env != "gridworld-multitask")
+    throw InvalidInput("options", "--rewards", "", printable(o.rewards), "only with --env gridworld-multitask (use gridworld-unit for n = 1)");
+  if (horizon_given && o.horizon < 1) throw InvalidInput("options", "--horizon", "", std::to_string(o.horizon), "horizon >= 1");
   if (o.env == "gridworld" || o.env == "gridworld-unit") {
     if (o.agents != 1) throw InvalidInput("options", "--agents", "", std::to_string(o.agents), "1 for the single-agent gridworld");
     m.mdps = {tabular::gridworld(tabular::gridworld_paper_map(), o.env == "gridworld" ? tabular::RewardScale::Paper : tabular::RewardScale::Unit)};
@@ -62,13 +67,15 @@ core::AgentModels build_models(const RunOptions& o) {
     tabular::CoopNavOptions c;
     c.num_agents = o.agents;
     c.seed = o.seed;
+    c.rows = o.coop_rows;
+    c.cols = o.coop_cols;
     const auto cm = tabular::cooperative_navigation(c);
     for (int i = 0; i < cm.num_agents(); ++i) m.mdps.push_back(cm.agent(i));
     m.parametrization = cm.parametrization();
   } else {
     throw InvalidInput("options", "--env", "", printable(o.env), "one of gridworld (n = 1), gridworld-unit (n = 1), gridworld-multitask, garnet-multitask, coop-nav");
   }
-  if (o.horizon > 0)
+  if (horizon_given)
     for (auto& x : m.mdps) x = x.with_horizon(o.horizon);
   return m;
 }
@@ -127,10 +134,14 @@ Command make_run_command() {
     app.add_option("--algorithm", o.algorithm, "mdnpg (default), mdpgt (H = I), exact-npg, exact-gt, noisy-npg");
     app.add_option("--topology", o.topology, "communication graph (mdnpg graph --help lists them); default ring");
     app.add_option("--weights", o.weights, "weight scheme (default uniform, the paper's ring W = (I + A)/3)");
-    app.add_option("--agents", o.agents, "number of agents n (default 5)");
+    app.add_option("--agents", o.agents, "number of agents n (default: 5 for the multi-task models, 3 for coop-nav, 1 for gridworld)");
+    app.add_option("--coop-rows", o.coop_rows, "coop-nav grid rows (default 3)");
+    app.add_option("--coop-cols", o.coop_cols, "coop-nav grid columns (default 3)");
     app.add_option("--iterations", o.mdnpg.iterations, "T: iterations t = 0..T are recorded (default 100)");
-    app.add_option("--step-size", o.mdnpg.step_size, "eta (default 0.001: learns on the paper-reward multi-task GridWorld; larger steps collapse the policy)");
-    app.add_option("--momentum", o.mdnpg.momentum, "beta (default 0.2, the released code's)");
+    app.add_option("--step-size", o.mdnpg.step_size,
+                   "eta (default 0.001: learns on the paper-reward multi-task GridWorld, larger steps collapse the policy; ppo: 0.01)");
+    app.add_option("--momentum", o.mdnpg.momentum,
+                   "beta (default 0.2: the paper's multi-agent experiments; 0.6 for the single-agent gridworld, fig. singleagent1)");
     app.add_option("--batch", o.mdnpg.batch_size, "B, initial minibatch (default 1, the released code's)");
     app.add_option("--baseline", o.mdnpg.baseline, "constant baseline b of eq. grad2 (default 0)");
     app.add_option("--preconditioner", o.preconditioner, "damped (default), pinv or identity")
@@ -164,7 +175,9 @@ Command make_run_command() {
     }
     apply_algorithm(o);
     o.mdnpg.seed = o.seed;
-    const auto models = build_models(o);
+    if (!app.count("--momentum") && (o.env == "gridworld" || o.env == "gridworld-unit")) o.mdnpg.momentum = 0.6;  // fig. singleagent1
+    const bool step_given = app.count("--step-size") > 0;
+    const auto models = build_models(o, app.count("--horizon") > 0, app.count("--rewards") > 0);
     graph::TopologySpec spec;
     spec.name = o.topology;
     spec.num_agents = static_cast<int>(models.mdps.size());
@@ -189,19 +202,32 @@ Command make_run_command() {
     // The paper's output rule: theta_out = theta_i^t with (i, t) uniform, drawn before the run.
     const auto [out_i, out_t] = core::draw_output_index(static_cast<int>(W.rows()), o.mdnpg.iterations, o.seed);
     std::vector<double> theta_out;
-    json cfg0 = {{"env", o.env}, {"algorithm", o.algorithm}, {"topology", topo.description}, {"seed", o.seed}};
+    // The complete configuration, recorded in the trace header and in the CSV/JSON outputs.
+    const json cfg = {{"env", o.env}, {"rewards", o.rewards}, {"algorithm", o.algorithm}, {"topology", topo.description},
+                      {"weights", graph::scheme_name(scheme)}, {"agents", W.rows()}, {"horizon", models.mdps[0].horizon()},
+                      {"iterations", o.mdnpg.iterations}, {"step_size", o.mdnpg.step_size}, {"momentum", o.mdnpg.momentum},
+                      {"batch", o.mdnpg.batch_size}, {"baseline", o.mdnpg.baseline}, {"preconditioner", o.preconditioner},
+                      {"damping", o.mdnpg.preconditioner.damping}, {"sampled_fisher", o.sampled_fisher},
+                      {"clip", o.mdnpg.importance.clip}, {"noise_sigma", o.mdnpg.noise_sigma}, {"threads", o.mdnpg.threads},
+                      {"entropy_weight", o.entropy_weight}, {"epoch_length", o.epoch_length},
+                      {"reference_batch", o.reference_batch}, {"ppo_epochs", o.ppo_epochs},
+                      {"ppo_trajectories", o.ppo_trajectories}, {"ppo_clip", o.ppo_clip}, {"seed", o.seed},
+                      {"output_rule", {{"agent", out_i}, {"iteration", out_t}}}};
+    // The trace file is created at the first finished iteration, so that options the algorithms
+    // reject before iterating leave no file behind (an interrupted run keeps what it finished).
     std::unique_ptr<core::TraceWriter> trace;
-    if (!o.trace.empty()) {
-      const auto level = o.trace_level == "exact" ? core::TraceLevel::Exact
-                         : o.trace_level == "full" ? core::TraceLevel::Full
-                                                   : core::TraceLevel::Summary;
-      ctl.exact_detail = level == core::TraceLevel::Exact;
-      trace = std::make_unique<core::TraceWriter>(o.trace, cfg0, level,
-                                                  models.parametrization->num_params(), static_cast<int>(W.rows()),
-                                                  models.mdps[0].horizon());
-    }
+    const auto level = o.trace_level == "exact" ? core::TraceLevel::Exact
+                       : o.trace_level == "full" ? core::TraceLevel::Full
+                                                 : core::TraceLevel::Summary;
+    ctl.exact_detail = !o.trace.empty() && level == core::TraceLevel::Exact;
+    const int B0 = o.mdnpg.batch_size;
     ctl.on_iteration = [&, oi = out_i, ot = out_t](const core::IterationRecord& r, const core::IterationState& st) {
-      if (trace) trace->append(r, &st);
+      if (!o.trace.empty()) {
+        if (!trace)
+          trace = std::make_unique<core::TraceWriter>(o.trace, cfg, level, models.parametrization->num_params(),
+                                                      static_cast<int>(W.rows()), models.mdps[0].horizon(), B0);
+        trace->append(r, &st);
+      }
       if (r.t == ot) theta_out.assign(st.theta.col(oi).data(), st.theta.col(oi).data() + st.theta.rows());
     };
     const std::vector<double> theta0(static_cast<std::size_t>(models.parametrization->num_params()), 0.0);
@@ -226,7 +252,7 @@ Command make_run_command() {
                                ctl);
     } else if (o.algorithm == "ppo") {
       core::PpoOptions po;
-      po.step_size = mo.step_size;
+      if (step_given) po.step_size = mo.step_size;  // else PpoOptions' 0.01 (lib/BASELINES.md)
       po.epochs = o.ppo_epochs;
       po.num_trajectories = o.ppo_trajectories;
       po.clip = o.ppo_clip;
@@ -238,12 +264,11 @@ Command make_run_command() {
     }
     if (tty) err << "\n";
     if (trace) trace->finish();
+    if (!o.trace.empty() && !trace)  // a run with no iteration still leaves a (complete, empty) trace
+      core::TraceWriter(o.trace, cfg, level, models.parametrization->num_params(), static_cast<int>(W.rows()),
+                        models.mdps[0].horizon(), B0)
+          .finish();
     // Everything computed: now write.
-    json cfg = {{"env", o.env}, {"rewards", o.rewards}, {"algorithm", o.algorithm}, {"topology", topo.description},
-                {"weights", graph::scheme_name(scheme)}, {"agents", W.rows()}, {"iterations", o.mdnpg.iterations},
-                {"step_size", o.mdnpg.step_size}, {"momentum", o.mdnpg.momentum}, {"batch", o.mdnpg.batch_size},
-                {"baseline", o.mdnpg.baseline}, {"preconditioner", o.preconditioner}, {"damping", o.mdnpg.preconditioner.damping},
-                {"clip", o.mdnpg.importance.clip}, {"seed", o.seed}};
     if (!o.json_file.empty()) {
       json j = {{"config", cfg}, {"records", json::array()}};
       for (const auto& r : res.records) j["records"].push_back(record_json(r));

@@ -16,7 +16,7 @@ namespace {
 /// do not have (a trace at level full records them as NaN; level exact is for MDNPG's loop only).
 IterationState baseline_state(int t, const Eigen::MatrixXd& Theta) {
   const Eigen::MatrixXd nan = Eigen::MatrixXd::Constant(Theta.rows(), Theta.cols(), std::numeric_limits<double>::quiet_NaN());
-  return IterationState{t, Theta, nan, nan, nan, {}, {}, {}};
+  return IterationState{t, Theta, nan, nan, nan, {}, {}, {}, {}};
 }
 
 using Eigen::MatrixXd;

@@ -40,6 +40,7 @@ class Runner {
   Runner(const AgentModels& m, const Communicator& c, const MdnpgOptions& o) : m_(m), comm_(c), o_(o), n_(c.num_agents()), d_(m.parametrization->num_params()) {
     for (int i = 0; i < n_; ++i) rng_.emplace_back(derive_seed(o.seed, static_cast<std::uint64_t>(i)));
     last_tau_.resize(static_cast<std::size_t>(n_));
+    initial_batch_.resize(static_cast<std::size_t>(n_));
   }
 
   SoftmaxPolicy<double> policy(const MatrixXd& Theta, int i) const { return SoftmaxPolicy<double>(m_.parametrization, col(Theta, i)); }
@@ -76,7 +77,8 @@ class Runner {
     for (int b = 0; b < o_.batch_size; ++b) {
       auto tau = sample_trajectory(mdp, tab, rng_[static_cast<std::size_t>(i)]);
       const auto g = reinforce_gradient(tau, p, mdp.gamma(), o_.baseline);
-      if (b == 0) last_tau_[static_cast<std::size_t>(i)] = std::move(tau);
+      if (b == 0) last_tau_[static_cast<std::size_t>(i)] = tau;
+      initial_batch_[static_cast<std::size_t>(i)].push_back(std::move(tau));
       for (std::size_t k = 0; k < v.size(); ++k) v[k] += g[k] / o_.batch_size;
     }
     return v;
@@ -139,8 +141,9 @@ class Runner {
       res.records.push_back(record(t, Theta, Theta_next, V, Y, D, G, omegas));
       if (ctl.keep_iterates) res.theta_history.push_back(Theta);
       if (ctl.on_iteration) {
-        IterationState st{t, Theta, V, Y, D, {}, omegas, {}};
+        IterationState st{t, Theta, V, Y, D, {}, {}, omegas, {}};
         if (o_.gradient == GradientSource::Reinforce) st.trajectories = last_tau_;
+        if (t == 0 && o_.gradient == GradientSource::Reinforce) st.initial_batch = initial_batch_;
         if (ctl.exact_detail) st.exact = detail(Theta, Theta_next, V, Y, G, an);
         ctl.on_iteration(res.records.back(), st);
       }
@@ -262,6 +265,7 @@ class Runner {
   int n_, d_;
   std::vector<Rng> rng_;
   std::vector<Trajectory> last_tau_;  ///< tau_i^t, the trajectory behind v_i^t (for the sampled Fisher)
+  std::vector<std::vector<Trajectory>> initial_batch_;  ///< {tau_{i,b}^0}
 };
 }  // namespace
 

@@ -41,13 +41,13 @@ std::vector<double> trace_values(const IterationRecord& r) {
           r.step_norm2, r.tracker_identity_residual, r.mean_update_identity_residual, r.omega_mean};
 }
 
-TraceWriter::TraceWriter(const std::string& path, const nlohmann::json& config, TraceLevel level, int d, int n, int H)
-    : f_(path, std::ios::binary | std::ios::trunc), path_(path), level_(level), d_(d), n_(n), H_(H) {
+TraceWriter::TraceWriter(const std::string& path, const nlohmann::json& config, TraceLevel level, int d, int n, int H, int B)
+    : f_(path, std::ios::binary | std::ios::trunc), path_(path), level_(level), d_(d), n_(n), H_(H), B_(std::max(1, B)) {
   if (!f_) throw InvalidInput(path, "trace file", "", "cannot be created", "a writable path");
   const std::uint32_t one = 1;
   const bool little = *reinterpret_cast<const unsigned char*>(&one) == 1;
   const nlohmann::json h = {{"config", config}, {"columns", trace_columns()}, {"level", level == TraceLevel::Exact ? "exact" : level == TraceLevel::Full ? "full" : "summary"},
-                            {"d", d}, {"n", n}, {"H", H}, {"byte_order", little ? "little" : "big"}};
+                            {"d", d}, {"n", n}, {"H", H}, {"B", std::max(1, B)}, {"byte_order", little ? "little" : "big"}};
   const std::string hs = h.dump();
   f_.write(kMagic, 8);
   const auto len = static_cast<std::uint32_t>(hs.size());
@@ -67,13 +67,26 @@ void TraceWriter::append(const IterationRecord& r, const IterationState* state) 
     put_matrix(payload, state->y);
     put_matrix(payload, state->d);
     const double nan = std::numeric_limits<double>::quiet_NaN();
+    const auto put_tau = [&](const Trajectory* tau) {
+      const bool has = tau && static_cast<int>(tau->actions.size()) == H_;
+      for (int h = 0; h <= H_; ++h) put(payload, has ? static_cast<double>(tau->states[static_cast<std::size_t>(h)]) : nan);
+      for (int h = 0; h < H_; ++h) put(payload, has ? static_cast<double>(tau->actions[static_cast<std::size_t>(h)]) : nan);
+      for (int h = 0; h < H_; ++h) put(payload, has ? tau->rewards[static_cast<std::size_t>(h)] : nan);
+    };
+    const int per = blocks_ == 0 ? B_ : 1;  // the t = 0 block carries the whole initial minibatch
     for (int i = 0; i < n_; ++i) {
       const auto ui = static_cast<std::size_t>(i);
       put(payload, ui < state->omega.size() ? state->omega[ui] : nan);
-      const bool has = ui < state->trajectories.size() && static_cast<int>(state->trajectories[ui].actions.size()) == H_;
-      for (int h = 0; h <= H_; ++h) put(payload, has ? static_cast<double>(state->trajectories[ui].states[static_cast<std::size_t>(h)]) : nan);
-      for (int h = 0; h < H_; ++h) put(payload, has ? static_cast<double>(state->trajectories[ui].actions[static_cast<std::size_t>(h)]) : nan);
-      for (int h = 0; h < H_; ++h) put(payload, has ? state->trajectories[ui].rewards[static_cast<std::size_t>(h)] : nan);
+      for (int b = 0; b < per; ++b) {
+        const Trajectory* tau = nullptr;
+        if (per > 1) {
+          if (ui < state->initial_batch.size() && static_cast<std::size_t>(b) < state->initial_batch[ui].size())
+            tau = &state->initial_batch[ui][static_cast<std::size_t>(b)];
+        } else if (ui < state->trajectories.size()) {
+          tau = &state->trajectories[ui];
+        }
+        put_tau(tau);
+      }
     }
   }
   if (level_ == TraceLevel::Exact) {
@@ -124,6 +137,7 @@ Trace read_trace(const std::string& path) {
     t.d = h.at("d").get<int>();
     t.n = h.at("n").get<int>();
     t.H = h.at("H").get<int>();
+    t.B = h.at("B").get<int>();
     if (h.at("columns").get<std::vector<std::string>>() != trace_columns())
       throw InvalidInput(path, "trace header", "", "columns", "the columns of this mdnpg version");
   } catch (const nlohmann::json::exception& e) {
@@ -131,11 +145,13 @@ Trace read_trace(const std::string& path) {
   }
   const std::size_t ncol = trace_columns().size();
   const std::size_t mat = static_cast<std::size_t>(t.d) * static_cast<std::size_t>(t.n);
-  const std::size_t per_agent = 1 + 3 * static_cast<std::size_t>(t.H) + 1;  // omega, states, actions, rewards
-  const std::size_t full_len = 4 * mat + static_cast<std::size_t>(t.n) * per_agent;
+  const std::size_t tau_len = 3 * static_cast<std::size_t>(t.H) + 1;  // states, actions, rewards
+  const auto full_len = [&](int per) { return 4 * mat + static_cast<std::size_t>(t.n) * (1 + static_cast<std::size_t>(per) * tau_len); };
   const std::size_t exact_len = 2 * mat + static_cast<std::size_t>(t.d) + static_cast<std::size_t>(t.n) * kAgentDetailColumns + 2;
-  const std::size_t expect =
-      (ncol + (t.level != TraceLevel::Summary ? full_len : 0) + (t.level == TraceLevel::Exact ? exact_len : 0)) * sizeof(double);
+  const auto expected = [&](int per) {
+    return (ncol + (t.level != TraceLevel::Summary ? full_len(per) : 0) + (t.level == TraceLevel::Exact ? exact_len : 0)) *
+           sizeof(double);
+  };
   std::size_t pos = 12 + len;
   while (pos < all.size()) {
     if (all.size() - pos >= 12 && all.compare(pos, 4, "DONE") == 0) {
@@ -147,6 +163,8 @@ Trace read_trace(const std::string& path) {
       t.complete = true;
       break;
     }
+    const int per = t.rows.empty() ? t.B : 1;
+    const std::size_t expect = expected(per);
     if (all.size() - pos < 12 + expect + 8) break;  // cut inside the last block: an interrupted run
     if (all.compare(pos, 4, "ITER") != 0)
       throw InvalidInput(path, "trace block", "[byte " + std::to_string(pos) + "]", "no ITER marker", "an iteration block");
@@ -173,15 +191,20 @@ Trace read_trace(const std::string& path) {
       };
       for (Eigen::MatrixXd* M : {&st.theta, &st.v, &st.y, &st.d}) take(*M, t.d, t.n);
       Eigen::MatrixXd agents;
-      take(agents, static_cast<Eigen::Index>(per_agent), t.n);
+      take(agents, static_cast<Eigen::Index>(1 + static_cast<std::size_t>(per) * tau_len), t.n);
+      if (per > 1) st.initial_batch.resize(static_cast<std::size_t>(t.n));
       for (int i = 0; i < t.n; ++i) {
         st.omega.push_back(agents(0, i));
-        if (std::isnan(agents(1, i))) continue;
-        Trajectory tau;
-        for (int hh = 0; hh <= t.H; ++hh) tau.states.push_back(static_cast<int>(agents(1 + hh, i)));
-        for (int hh = 0; hh < t.H; ++hh) tau.actions.push_back(static_cast<int>(agents(2 + t.H + hh, i)));
-        for (int hh = 0; hh < t.H; ++hh) tau.rewards.push_back(agents(2 + 2 * t.H + hh, i));
-        st.trajectories.push_back(std::move(tau));
+        for (int b = 0; b < per; ++b) {
+          const Eigen::Index o0 = 1 + static_cast<Eigen::Index>(static_cast<std::size_t>(b) * tau_len);
+          if (std::isnan(agents(o0, i))) continue;
+          Trajectory tau;
+          for (int hh = 0; hh <= t.H; ++hh) tau.states.push_back(static_cast<int>(agents(o0 + hh, i)));
+          for (int hh = 0; hh < t.H; ++hh) tau.actions.push_back(static_cast<int>(agents(o0 + 1 + t.H + hh, i)));
+          for (int hh = 0; hh < t.H; ++hh) tau.rewards.push_back(agents(o0 + 1 + 2 * t.H + hh, i));
+          if (b == 0) st.trajectories.push_back(tau);
+          if (per > 1) st.initial_batch[static_cast<std::size_t>(i)].push_back(std::move(tau));
+        }
       }
       if (t.level == TraceLevel::Exact) {
         take(st.exact.grad_local, t.d, t.n);

@@ -86,6 +86,8 @@ struct IterationState {
   /// tau_i^t, the trajectory behind v_i^t (for t = 0 the first of the initial batch), per agent;
   /// empty for the exact-gradient sources and for baselines.
   std::vector<Trajectory> trajectories;
+  /// At t = 0 only: the initial minibatch {tau_{i,b}^0}, B per agent (trajectories[i] is its first).
+  std::vector<std::vector<Trajectory>> initial_batch;
   std::vector<double> omega;  ///< omega_i^t = omega(tau_i^t | theta_i^{t-1}, theta_i^t) (1 at t = 0)
   /// Exact quantities of CHECKLIST §11 (only when RunControl::exact_detail is set; empty otherwise).
   struct ExactDetail {

@@ -7,7 +7,8 @@
 //   "MDNPGTR1" | u32 header length | header JSON {config, columns, level, d, n}
 //   per iteration: "ITER" | u64 payload bytes | payload (f64 columns; at level full the d x n
 //                  matrices theta^t, v^t, y^{t+1}, d^t, column-major, then per agent omega_i^t and
-//                  tau_i^t as 3H + 1 doubles (states, actions, rewards; NaN if none); at level exact also grad_local,
+//                  tau_i^t as 3H + 1 doubles (states, actions, rewards; NaN if none; at t = 0 the B
+//                  trajectories of the initial minibatch); at level exact also grad_local,
 //                  grad_global (d x n), grad V(thetabar^t) (d), agent (n x 7), V(thetabar^{t+1}),
 //                  E[tracking^{t+2}|F_t]) | u64 FNV-1a
 //   at the end:    "DONE" | u64 number of iteration blocks
@@ -37,7 +38,8 @@ class TraceWriter {
  public:
   /// Opens (truncates) `path`; throws InvalidInput naming the path if it cannot.
   /// H: the horizon of the agents' trajectories (recorded at level full; 0 = none recorded).
-  TraceWriter(const std::string& path, const nlohmann::json& config, TraceLevel level, int d, int n, int H = 0);
+  /// B: the initial minibatch, all of whose trajectories the t = 0 block records at level full.
+  TraceWriter(const std::string& path, const nlohmann::json& config, TraceLevel level, int d, int n, int H = 0, int B = 1);
   /// Appends iteration t; at level Full the four d x n state matrices are required.
   void append(const IterationRecord& r, const IterationState* state = nullptr);
   /// Writes the end marker. A trace without it reads as interrupted.
@@ -47,14 +49,14 @@ class TraceWriter {
   std::ofstream f_;
   std::string path_;
   TraceLevel level_;
-  int d_, n_, H_;
+  int d_, n_, H_, B_;
   std::uint64_t blocks_ = 0;
 };
 
 struct Trace {
   nlohmann::json config;
   TraceLevel level = TraceLevel::Summary;
-  int d = 0, n = 0, H = 0;
+  int d = 0, n = 0, H = 0, B = 1;
   std::vector<std::vector<double>> rows;        ///< one per iteration, trace_columns() order
   std::vector<IterationState> states;           ///< level Full only
   bool complete = false;                        ///< the end marker was found and matches
