@@ -43,9 +43,15 @@ for args, what in [(["nosuchcommand"], "unknown command"),
                    (["exact", "--env", "nosuchenv"], "unknown environment"),
                    (["exact", "--gamma", "1.5"], "gamma out of range"),
                    (["exact", "--horizon", "0", "--cassandra", "x.mdp"], "cassandra without horizon"),
-                   (["exact", "--baseline", "nan"], "NaN baseline")]:
+                   (["exact", "--baseline", "nan"], "NaN baseline"),
+                   (["exact", "--gamma", "-1"], "gamma -1 (not a 'not given' marker)"),
+                   (["exact", "--horizon", "-5"], "negative horizon"),
+                   (["exact", "--states", "3"], "garnet option without garnet"),
+                   (["exact", "--env", "garnet", "--mdp", "x.json"], "two model sources")]:
     rc, out, err = run(*args)
-    check(f"exit 2: {what}", rc == 2 and out == "" and err.strip() != "", f"rc={rc} out={out[:100]} err={err[:200]}")
+    # The message names the offending option or field (the pinned error behaviour).
+    named = any(a.startswith("--") and a in err for a in args) or "unknown command" in err or "nosuch" in err
+    check(f"exit 2: {what}", rc == 2 and out == "" and err.strip() != "" and named, f"rc={rc} out={out[:100]} err={err[:200]}")
 
 # --write-model round trip: the written JSON model gives bit-identical exact results.
 model = os.path.join(tmp, "garnet.json")

@@ -36,15 +36,26 @@ struct ExactOptions {
   std::string write_model;
 };
 
-TabularMdp load_model(const ExactOptions& o) {
-  const int given = !o.mdp_file.empty() + !o.cassandra_file.empty();
-  if (given > 1) throw InvalidInput("options", "--mdp/--cassandra", "", "both", "at most one model source");
+/// Which options the user gave (an option's default is never mistaken for a given value).
+struct Given {
+  bool env = false, horizon = false, gamma = false, garnet = false;
+};
+
+TabularMdp load_model(const ExactOptions& o, const Given& given_options) {
+  const Given& g = given_options;
+  const int given = !o.mdp_file.empty() + !o.cassandra_file.empty() + g.env;
+  if (given > 1) throw InvalidInput("options", "--mdp/--cassandra/--env", "", "more than one", "at most one model source");
+  if (g.garnet && (o.env != "garnet" || !o.mdp_file.empty() || !o.cassandra_file.empty()))
+    throw InvalidInput("options", "--states/--actions/--branching", "", "given", "only with --env garnet");
+  if (g.horizon && o.horizon < 1) throw InvalidInput("options", "--horizon", "", std::to_string(o.horizon), "horizon >= 1");
+  if (g.gamma && !(o.gamma >= 0.0 && o.gamma <= 1.0))
+    throw InvalidInput("options", "--gamma", "", format_value(o.gamma), "0 <= gamma <= 1");
   TabularMdp m;
   if (!o.mdp_file.empty()) {
     m = read_mdp_json(o.mdp_file);
   } else if (!o.cassandra_file.empty()) {
-    if (o.horizon < 1)
-      throw InvalidInput("options", "--horizon", "", std::to_string(o.horizon),
+    if (!g.horizon)
+      throw InvalidInput("options", "--horizon", "", "missing",
                          "--horizon H >= 1 is required with --cassandra (the format has no horizon)");
     m = read_cassandra(o.cassandra_file, o.horizon);
   } else if (o.env == "gridworld" || o.env == "gridworld-unit") {
@@ -52,12 +63,12 @@ TabularMdp load_model(const ExactOptions& o) {
   } else if (o.env.rfind("gridworld-map", 0) == 0 && o.env.size() == 14 && o.env[13] >= '0' && o.env[13] <= '4') {
     m = gridworld(gridworld_multitask_map(o.env[13] - '0'));
   } else if (o.env == "garnet") {
-    GarnetOptions g;
-    g.num_states = o.garnet_states;
-    g.num_actions = o.garnet_actions;
-    g.branching = o.garnet_branching;
-    g.seed = o.seed;
-    m = garnet(g);
+    GarnetOptions go;
+    go.num_states = o.garnet_states;
+    go.num_actions = o.garnet_actions;
+    go.branching = o.garnet_branching;
+    go.seed = o.seed;
+    m = garnet(go);
   } else if (o.env == "mountaincar") {
     m = mountain_car({});
   } else if (o.env == "coop-nav") {
@@ -68,8 +79,8 @@ TabularMdp load_model(const ExactOptions& o) {
     throw InvalidInput("options", "--env", "", printable(o.env),
                        "one of gridworld, gridworld-unit, gridworld-map0..gridworld-map4, garnet, mountaincar, coop-nav");
   }
-  if (o.horizon >= 1 && o.cassandra_file.empty()) m = m.with_horizon(o.horizon);
-  if (o.gamma != -1.0) m = m.with_gamma(o.gamma);  // -1 = not given; anything else is validated
+  if (g.horizon && o.cassandra_file.empty()) m = m.with_horizon(o.horizon);
+  if (g.gamma) m = m.with_gamma(o.gamma);  // validated: 0 <= gamma <= 1
   return m;
 }
 
@@ -248,7 +259,9 @@ Command make_exact_command() {
       return kExitOk;
     }
     // Validate and compute everything before writing anything.
-    const TabularMdp m = load_model(o);
+    const Given given{app.count("--env") > 0, app.count("--horizon") > 0, app.count("--gamma") > 0,
+                      app.count("--states") + app.count("--actions") + app.count("--branching") > 0};
+    const TabularMdp m = load_model(o, given);
     const int S = m.num_states(), A = m.num_actions();
     const auto theta = o.theta_file.empty() ? std::vector<double>(uz(S) * uz(A), 0.0) : read_theta_json(o.theta_file, S, A);
     std::vector<double> other;
