@@ -117,6 +117,24 @@ TEST(ExactTest, ImportanceWeightHasMeanOneAndVarianceZeroAtEqualParameters) {
   EXPECT_GT(trajectory_kl(m, p, q), 0.0);
 }
 
+TEST(ExactTest, ImportanceWeightMomentBeyondDoubleRangeIsInfinityNotNaN) {
+  // One state, H = 1: E_p[(q/p)^2] = sum_a q_a^2 / p_a with p = softmax(1000, -1000), q uniform:
+  // 0.25 / p_0 + 0.25 / p_1 = 0.25 (1 + e^-2000) + 0.25 (1 + e^2000), e^2000 ~ 10^868.6.
+  tabular::MdpBuilder b(1, 2, "bandit");
+  b.add(0, 0, 0, 1.0, 0.0).add(0, 1, 0, 1.0, 0.0);
+  const auto m = b.initial_distribution({1.0}).gamma(0.9).horizon(1).build();
+  const auto p = tabular_softmax<double>(1, 2, {1000.0, -1000.0}), q = tabular_softmax<double>(1, 2, {0.0, 0.0});
+  const double w2 = importance_weight_moment(m, p, q, 2.0);
+  EXPECT_TRUE(std::isinf(w2) && w2 > 0) << w2;
+  // In 113-bit arithmetic (exponent range 2^16383) the same moment is finite: log of it is
+  // 2000 + log 0.25 up to the relative size e^-2000 of the other terms.
+  const auto pq = tabular_softmax<Quad>(1, 2, {Quad(1000), Quad(-1000)}), qq = tabular_softmax<Quad>(1, 2, {Quad(0), Quad(0)});
+  const Quad w2q = importance_weight_moment(m, pq, qq, 2.0);
+  EXPECT_NEAR(to_double(log(w2q)), 2000.0 + std::log(0.25), 1e-12);
+  // Negative control: at equal parameters the weight is 1 and its second moment 1.
+  EXPECT_NEAR(importance_weight_moment(m, p, p, 2.0), 1.0, 4 * u);
+}
+
 TEST(ExactTest, ReinforceMeanIsTheGradientForAnyBaseline) {
   const auto m = random_tiny_mdp(9, {.S = 5, .A = 3, .H = 7, .gamma = 0.9});
   const auto pol = tabular_softmax(5, 3, random_theta(9, 15));

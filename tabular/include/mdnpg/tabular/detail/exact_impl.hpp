@@ -339,27 +339,45 @@ T importance_weight_moment(const TabularMdp& mdp, const SoftmaxPolicy<T>& sampli
   if (!std::isfinite(k)) throw InvalidInput("importance_weight_moment", "k", "", format_value(k), "finite");
   const auto tn = policy_table(sampling_theta), to = policy_table(theta_other);
   const int S = mdp.num_states(), A = mdp.num_actions();
-  // m(s,a) = pi_other^k / pi^{k-1} = exp(k log pi_other - (k-1) log pi).
-  std::vector<T> m(detail::uz(S) * detail::uz(A));
+  // In log space throughout, so that a moment beyond the double range comes out as +inf (not
+  // inf * 0 = NaN): lm(s,a) = k log pi_other - (k-1) log pi = log(pi_other^k / pi^{k-1}), and
+  // lv_h(s) = log sum_a exp(lm(s,a)) sum_s' P(s'|s,a) exp(lv_{h+1}(s')), by log-sum-exp.
+  using std::log;
+  std::vector<T> lm(detail::uz(S) * detail::uz(A));
   const T kk(k), k1(k - 1.0);
-  for (std::size_t i = 0; i < m.size(); ++i) m[i] = exp(kk * to.log_pi[i] - k1 * tn.log_pi[i]);
-  std::vector<T> v(detail::uz(S), T(1.0)), vn(detail::uz(S));
+  for (std::size_t i = 0; i < lm.size(); ++i) lm[i] = kk * to.log_pi[i] - k1 * tn.log_pi[i];
+  std::vector<T> lv(detail::uz(S), T(0.0)), lvn(detail::uz(S));
+  const auto lse = [](const std::vector<T>& x, const std::vector<T>& w) {  // log sum_i w_i exp(x_i), w_i > 0
+    T mx = x[0];
+    for (const auto& v : x)
+      if (v > mx) mx = v;
+    T acc(0.0);
+    for (std::size_t i = 0; i < x.size(); ++i) acc += w[i] * exp(x[i] - mx);
+    return mx + log(acc);
+  };
+  std::vector<T> xs, ws;
   for (int h = mdp.horizon() - 1; h >= 0; --h) {
     for (int s = 0; s < S; ++s) {
-      T acc(0.0);
-      for (int a = 0; a < A; ++a) {
-        T e(0.0);
-        for (auto j = mdp.row_begin(s, a); j < mdp.row_end(s, a); ++j)
-          e += T(mdp.probability(j)) * v[detail::uz(mdp.next_state(j))];
-        acc += m[detail::uz(s) * detail::uz(A) + detail::uz(a)] * e;
-      }
-      vn[detail::uz(s)] = acc;
+      xs.clear();
+      ws.clear();
+      for (int a = 0; a < A; ++a)
+        for (auto j = mdp.row_begin(s, a); j < mdp.row_end(s, a); ++j) {
+          xs.push_back(lm[detail::uz(s) * detail::uz(A) + detail::uz(a)] + lv[detail::uz(mdp.next_state(j))]);
+          ws.push_back(T(mdp.probability(j)));
+        }
+      lvn[detail::uz(s)] = lse(xs, ws);
     }
-    std::swap(v, vn);
+    std::swap(lv, lvn);
   }
-  T r(0.0);
-  for (int s = 0; s < S; ++s) r += T(mdp.initial_distribution()[detail::uz(s)]) * v[detail::uz(s)];
-  return r;
+  xs.clear();
+  ws.clear();
+  for (int s = 0; s < S; ++s) {
+    const double p0 = mdp.initial_distribution()[detail::uz(s)];
+    if (p0 == 0.0) continue;
+    xs.push_back(lv[detail::uz(s)]);
+    ws.push_back(T(p0));
+  }
+  return exp(lse(xs, ws));
 }
 
 template <class T>
