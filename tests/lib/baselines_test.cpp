@@ -314,7 +314,7 @@ void check_mean_fisher_system(const AgentModels& m, std::uint64_t theta_seed) {
   // theta^1 = theta^0 + eta gbar: one rounding of |theta| <= 1.5 plus the gradients' summation order.
   for (std::size_t k = 0; k < d; ++k)
     EXPECT_NEAR(pg.theta_final(static_cast<Eigen::Index>(k), 0), theta0[k] + 0.5 * gbar[k], 8 * u * 4);
-  // NPG (damped, eps = 1e-2): d solves ((1/n) sum_i F_i + eps I) d = gbar. Residual of a
+  // NPG (damped, eps = the default damping): d solves ((1/n) sum_i F_i + eps I) d = gbar. Residual of a
   // backward-stable solve: <= c d u (||F|| + eps) ||d|| with ||F|| <= 1/2 (tabular) or <= 1
   // (product: the sum of the agents' blocks); c = 64.
   o.method = CentralizedMethod::NaturalPolicyGradient;
@@ -326,9 +326,9 @@ void check_mean_fisher_system(const AgentModels& m, std::uint64_t theta_seed) {
     const auto Fd = tabular::fisher_information_horizon_averaged(mdp, p).apply(dir);
     for (std::size_t k = 0; k < d; ++k) res[k] += Fd[k] / n;
   }
-  for (std::size_t k = 0; k < d; ++k) res[k] += 1e-2 * dir[k] - gbar[k];
+  for (std::size_t k = 0; k < d; ++k) res[k] += o.preconditioner.damping * dir[k] - gbar[k];
   // dir was recovered from theta differences: that adds u |theta| / eta ~ 4u/0.5 per entry, times ||F|| + eps.
-  const double tol = 64 * static_cast<double>(d) * u * 1.01 * max_abs(dir) + 8 * u * 4 / 0.5;
+  const double tol = 64 * static_cast<double>(d) * u * (1 + o.preconditioner.damping) * max_abs(dir) + 8 * u * 4 / 0.5;
   EXPECT_LT(max_abs(res), tol);
   // Negative control: one agent's Fisher alone does not solve the mean system.
   std::vector<double> res1(d);

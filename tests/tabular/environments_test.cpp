@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -13,8 +14,13 @@
 namespace mdnpg::tabular {
 namespace {
 
+std::string reference_dir() {
+  const char* env = std::getenv("MDNPG_REFERENCE_DATA_DIR");  // override for checkouts elsewhere
+  return env ? env : MDNPG_REFERENCE_DATA_DIR;
+}
+
 std::string reference_file(const std::string& name) {
-  const std::string path = std::string(MDNPG_REFERENCE_DATA_DIR) + "/" + name;
+  const std::string path = reference_dir() + "/" + name;
   std::ifstream f(path);
   if (!f) return {};
   std::ostringstream os;
@@ -24,7 +30,9 @@ std::string reference_file(const std::string& name) {
 
 TEST(EnvironmentsTest, BuiltInMapsEqualTheReleasedCodeMaps) {
   const std::string paper = reference_file("gridworld_single_agent_seed0.txt");
-  if (paper.empty()) GTEST_SKIP() << "reference data not found at " << MDNPG_REFERENCE_DATA_DIR;
+  // A missing copy of the reference data is a failure, not a skip: the built-in maps must be
+  // compared with the released code's (set MDNPG_REFERENCE_DATA_DIR if shared/ is elsewhere).
+  ASSERT_FALSE(paper.empty()) << "reference data not found at " << reference_dir();
   EXPECT_EQ(parse_grid_map(paper, "ref").cells, gridworld_paper_map().cells);
   for (int i = 0; i < 5; ++i) {
     const auto ref = parse_grid_map(reference_file("gridworld_multitask_map" + std::to_string(i) + ".txt"), "ref");

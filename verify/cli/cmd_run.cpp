@@ -125,7 +125,6 @@ Command make_run_command() {
   c.run = [](const std::vector<std::string>& args, std::ostream& out, std::ostream& err) -> int {
     RunOptions o;
     o.mdnpg.iterations = 100;
-    o.mdnpg.preconditioner.damping = 0.1;  // the released code's damping of the natural-gradient solve
     CLI::App app{"mdnpg run: Algorithm 1 (MDNPG) or a baseline with the real stochastic estimators on exact models.\n"
                  "Every gradient in the records is exact (tabular/)."};
     app.add_option("--env", o.env, "gridworld-multitask (default, 5 agents), garnet-multitask, coop-nav");

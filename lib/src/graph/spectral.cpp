@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
+#include <tuple>
 
 #include "mdnpg/core/graph/analysis.hpp"
 #include "mdnpg/core/graph/tolerance.hpp"
@@ -184,22 +186,30 @@ Estimate lanczos(const Op& op_in, int nev, int which, bool by_magnitude, const S
   SymSolver<Op> solver(op, nev, ncv);
   const Vec v0 = start_vector(n, o.seed);
   solver.init(v0.data());
-  solver.compute(by_magnitude ? Spectra::SortRule::LargestMagn : Spectra::SortRule::LargestAlge,
-                 restart_limit(o, n, ncv), o.tolerance);
-  auto [theta, u] = solver.ritz_pair(which, by_magnitude);
+  std::string failure;
+  Vec u;
+  try {
+    solver.compute(by_magnitude ? Spectra::SortRule::LargestMagn : Spectra::SortRule::LargestAlge,
+                   restart_limit(o, n, ncv), o.tolerance);
+    u = solver.ritz_pair(which, by_magnitude).second;
+  } catch (const std::exception& x) {
+    // Spectra gives up on a broken-down factorisation; report the start vector's Rayleigh
+    // quotient (still a valid lower bound) as not converged, with the reason.
+    failure = x.what();
+    u = v0;
+  }
   const double uu = u.squaredNorm();
   const Vec Au = apply(op, u);
   const double rq = u.dot(Au) / uu;
   Estimate e;
   e.value = rq;
-  e.status = status_of(solver.info());
-  e.method = method;
+  e.status = failure.empty() ? status_of(solver.info()) : SolveStatus::NotConverged;
+  e.method = failure.empty() ? method : method + " (Spectra failed: " + failure + "; start vector's Rayleigh quotient)";
   e.restarts = static_cast<int>(solver.num_iterations());
   e.matvecs = op.count();
   e.residual = (Au - rq * u).norm() / std::sqrt(uu);
   if (rayleigh) *rayleigh = rq;
   if (vector) *vector = u;
-  (void)theta;
   return e;
 }
 
@@ -212,8 +222,20 @@ Estimate arnoldi(const Op& op_in, int nev, int which, const SpectralOptions& o, 
   GenSolver<Op> solver(op, nev, ncv);
   const Vec v0 = start_vector(n, o.seed);
   solver.init(v0.data());
-  solver.compute(Spectra::SortRule::LargestMagn, restart_limit(o, n, ncv), o.tolerance);
-  auto [theta, u] = solver.ritz_pair(which);
+  Cplx theta;
+  Eigen::VectorXcd u;
+  try {
+    solver.compute(Spectra::SortRule::LargestMagn, restart_limit(o, n, ncv), o.tolerance);
+    std::tie(theta, u) = solver.ritz_pair(which);
+  } catch (const std::exception& x) {
+    Estimate e;  // no eigenvalue estimate without a factorisation: say so, with no value
+    e.value = std::numeric_limits<double>::quiet_NaN();
+    e.status = SolveStatus::NotConverged;
+    e.method = method + " (Spectra failed: " + std::string(x.what()) + "; no value)";
+    e.matvecs = op.count();
+    e.residual = std::numeric_limits<double>::quiet_NaN();
+    return e;
+  }
   // Residual of the complex Ritz pair: B (a + i b) = B a + i B b.
   const Vec a = u.real(), b = u.imag();
   const Vec Aa = apply(op, a), Ab = apply(op, b);

@@ -20,7 +20,7 @@ enum class PreconditionerKind {
 
 struct PreconditionerOptions {
   PreconditionerKind kind = PreconditionerKind::FisherDamped;
-  double damping = 1e-2;      ///< eps of F + eps I
+  double damping = 0.1;       ///< eps of F + eps I; 0.1, the released code's damping (reference README)
   double pinv_cutoff = 1e-12; ///< relative to the block's largest eigenvalue (pseudo-inverse)
 };
 

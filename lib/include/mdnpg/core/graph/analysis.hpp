@@ -92,7 +92,7 @@ std::string status_name(SolveStatus s);
 
 /// One spectral quantity and how it was obtained. Never a silent unconverged value.
 struct Estimate {
-  double value = 0;
+  double value = 0;         ///< NaN (JSON null) only if Arnoldi broke down; `method` says so
   SolveStatus status = SolveStatus::Direct;
   std::string method;       ///< e.g. "lanczos on W - J/n", "dense SVD of W - J/n"
   int restarts = 0;         ///< Spectra's restart iterations
