@@ -6,6 +6,7 @@
 
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/model_io.hpp"
+#include "mdnpg/tabular/tolerance.hpp"
 
 namespace mdnpg::tabular {
 namespace {
@@ -59,6 +60,27 @@ class Parser {
     if (S_ == 0) fail_missing("states");
     if (A_ == 0) fail_missing("actions");
     if (rho0_.empty()) rho0_.assign(uz(S_), 1.0 / S_);  // the format's default start
+    // Semantic checks here, where the line that set each entry is known (the builder repeats them).
+    if (T_.empty()) fail_missing("T");
+    for (int a = 0; a < A_; ++a)
+      for (int s = 0; s < S_; ++s) {
+        double sum = 0;
+        std::string lines;
+        for (int t = 0; t < S_; ++t) {
+          const double p = T_[idx(a, s, t)];
+          const int ln = Tline_[idx(a, s, t)];
+          if (!(p >= 0.0 && p <= 1.0))
+            throw InvalidInput(src_, "line " + std::to_string(ln) + ": T: " + std::to_string(a) + " : " + std::to_string(s) + " : " + std::to_string(t), "",
+                               format_value(p), "a probability in [0, 1]");
+          sum += p;
+          if (ln > 0 && lines.find(" " + std::to_string(ln) + ",") == std::string::npos) lines += " " + std::to_string(ln) + ",";
+        }
+        const double tol = tol::probability_sum(static_cast<std::size_t>(S_));
+        if (!(std::abs(sum - 1.0) <= tol))
+          throw InvalidInput(src_, "T row (action " + std::to_string(a) + ", state " + std::to_string(s) + ")" +
+                                       (lines.empty() ? std::string(" never set by a T line") : " set on line(s)" + lines.substr(0, lines.size() - 1)),
+                             "", format_value(sum), "sum_s' T(s'|s,a) = 1 within " + format_value(tol));
+      }
     MdpBuilder b(S_, A_, src_);
     b.field_names("T", "R");
     for (int s = 0; s < S_; ++s)
@@ -140,6 +162,7 @@ class Parser {
     if (T_.empty()) {
       T_.assign(uz(A_) * uz(S_) * uz(S_), 0.0);
       R_.assign(T_.size(), 0.0);
+      Tline_.assign(T_.size(), 0);
     }
   }
 
@@ -182,7 +205,7 @@ class Parser {
       need_sizes(kw, "T");
       const auto as = ids("T: action", A_, anames_);
       if (!at_colon(p_)) {  // T: a  followed by a matrix, 'identity' or 'uniform'
-        matrix_form(as);
+        matrix_form(as, kw.line);
         return;
       }
       ++p_;
@@ -192,7 +215,10 @@ class Parser {
         row_values("T", row);
         for (int a : as)
           for (int s : ss)
-            for (int t = 0; t < S_; ++t) T_[idx(a, s, t)] = row[uz(t)];
+            for (int t = 0; t < S_; ++t) {
+              T_[idx(a, s, t)] = row[uz(t)];
+              Tline_[idx(a, s, t)] = kw.line;
+            }
         return;
       }
       ++p_;
@@ -200,7 +226,10 @@ class Parser {
       const double p = num("T: probability");
       for (int a : as)
         for (int s : ss)
-          for (int t : ts) T_[idx(a, s, t)] = p;
+          for (int t : ts) {
+            T_[idx(a, s, t)] = p;
+            Tline_[idx(a, s, t)] = kw.line;
+          }
     } else if (key == "R") {
       need_sizes(kw, "R");
       const auto as = ids("R: action", A_, anames_);
@@ -229,7 +258,7 @@ class Parser {
     }
     for (std::size_t t = 0; t < row.size(); ++t) row[t] = num(field + format_index({static_cast<long long>(t)}));
   }
-  void matrix_form(const std::vector<int>& as) {
+  void matrix_form(const std::vector<int>& as, int line) {
     const Token& k = t_.at(p_ < t_.size() ? p_ : t_.size() - 1);
     std::vector<double> M(uz(S_) * uz(S_), 0.0);
     if (k.text == "identity") {
@@ -244,7 +273,10 @@ class Parser {
     }
     for (int a : as)
       for (int s = 0; s < S_; ++s)
-        for (int t = 0; t < S_; ++t) T_[idx(a, s, t)] = M[uz(s) * uz(S_) + uz(t)];
+        for (int t = 0; t < S_; ++t) {
+          T_[idx(a, s, t)] = M[uz(s) * uz(S_) + uz(t)];
+          Tline_[idx(a, s, t)] = line;
+        }
   }
 
   std::vector<Token> t_;
@@ -256,6 +288,7 @@ class Parser {
   bool has_discount_ = false, cost_ = false;
   std::map<std::string, int> snames_, anames_;
   std::vector<double> T_, R_, rho0_;
+  std::vector<int> Tline_;  ///< the line of the T statement that last set each entry (0: none)
 };
 }  // namespace
 

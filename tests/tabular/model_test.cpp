@@ -173,8 +173,9 @@ TEST(CassandraTest, ErrorsNameTheLine) {
   expect_line("discount: 0.9\nstates: 2\nactions: 1\nT: 0 : 0 : 1 abc\n", "line 4", "a number");
   expect_line("discount: 0.9\nstates: 2\nactions: 1\nT: 0 identity\nobservations: 2\n", "line 5", "observations");
   expect_line("states: 2\nactions: 1\nT: 0 identity\n", "discount", "required");
-  expect_line("discount: 0.9\nstates: 2\nactions: 1\nT: 0 : 0\n0.5 0.4\nT: 0 : 1 : 1 1\n", "T row sum", "= 1 within");
-  expect_line("discount: 0.9\nstates: 2\nactions: 1\nT: 0 : 0 : 0 1\n", "T row sum", "[1][0]");  // row of state 1 missing
+  expect_line("discount: 0.9\nstates: 2\nactions: 1\nT: 0 : 0\n0.5 0.4\nT: 0 : 1 : 1 1\n", "set on line(s) 4", "= 1 within");
+  expect_line("discount: 0.9\nstates: 2\nactions: 1\nT: 0 : 0 : 0 1\n", "state 1) never set", "= 1 within");  // row of state 1 missing
+  expect_line("discount: 0.9\nstates: 2\nactions: 2\nT: * identity\nT: 1 : 0 : 1 1.5\n", "line 5: T: 1 : 0 : 1", "in [0, 1]");
   EXPECT_THROW(parse_cassandra("discount: 0.9\nstates: 1\nactions: 1\nT: 0 identity\n", "h.mdp", 0), InvalidInput);
 }
 
