@@ -68,6 +68,12 @@ tr = os.path.join(tmp, "t.trace")
 rc, _, err = run(*base, "--trace", tr, "--trace-level", "full")
 rc2, out, err2 = run("trace", tr)
 check("trace complete", rc == 0 and rc2 == 0 and "16 iterations (complete)" in out, out + err2)
+import json as _json
+jo = os.path.join(tmp, "t.json")
+rc3, _, err3 = run("trace", tr, "--json", jo)
+tj = _json.load(open(jo)) if rc3 == 0 else {}
+check("trace JSON export has every state", rc3 == 0 and len(tj.get("states", [])) == 16 and tj["complete"] and
+      len(tj["states"][3]["theta"]) == 5 and tj["config"]["iterations"] == 15, err3)
 data = open(tr, "rb").read()
 cut = os.path.join(tmp, "cut.trace")
 open(cut, "wb").write(data[: len(data) // 2])

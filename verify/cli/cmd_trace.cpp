@@ -13,10 +13,11 @@ Command make_trace_command() {
   c.name = "trace";
   c.summary = "export a run trace (mdnpg run --trace) as CSV; reports interrupted and rejects corrupted traces";
   c.run = [](const std::vector<std::string>& args, std::ostream& out, std::ostream& err) -> int {
-    std::string file, csv;
-    CLI::App app{"mdnpg trace FILE [--csv OUT]: summary of a trace, or its CSV export"};
+    std::string file, csv, json_out;
+    CLI::App app{"mdnpg trace FILE [--csv OUT] [--json OUT]: summary of a trace, or its CSV / JSON export"};
     app.add_option("file", file, "trace file")->required();
     app.add_option("--csv", csv, "write the per-iteration columns as CSV (default: print a summary)");
+    app.add_option("--json", json_out, "write everything the trace holds (rows, and states at levels full/exact) as JSON");
     std::vector<std::string> rev(args.rbegin(), args.rend());
     try {
       app.parse(rev);
@@ -27,10 +28,9 @@ Command make_trace_command() {
     const auto t = core::read_trace(file);
     if (!t.complete)
       err << "mdnpg trace: warning: the run was interrupted; the trace is complete up to iteration " << t.last_iteration << "\n";
-    if (!csv.empty()) {
-      write_file_atomically(csv, core::trace_to_csv(t));
-      return kExitOk;
-    }
+    if (!json_out.empty()) write_file_atomically(json_out, core::trace_to_json(t));
+    if (!csv.empty()) write_file_atomically(csv, core::trace_to_csv(t));
+    if (!csv.empty() || !json_out.empty()) return kExitOk;
     out << "trace: " << t.rows.size() << " iterations (" << (t.complete ? "complete" : "INCOMPLETE") << "), level "
         << (t.level == core::TraceLevel::Exact ? "exact" : t.level == core::TraceLevel::Full ? "full" : "summary") << ", d = " << t.d << ", n = " << t.n << "\n"
         << "config: " << t.config.dump() << "\n";

@@ -244,4 +244,49 @@ std::string trace_to_csv(const Trace& t) {
   return s;
 }
 
+namespace {
+nlohmann::json columns_json(const Eigen::MatrixXd& M) {
+  nlohmann::json j = nlohmann::json::array();
+  for (Eigen::Index c = 0; c < M.cols(); ++c) j.push_back(std::vector<double>(M.col(c).data(), M.col(c).data() + M.rows()));
+  return j;
+}
+nlohmann::json trajectory_json(const Trajectory& tau) {
+  return {{"states", tau.states}, {"actions", tau.actions}, {"rewards", tau.rewards}};
+}
+}  // namespace
+
+std::string trace_to_json(const Trace& t) {
+  nlohmann::json j = {{"config", t.config}, {"complete", t.complete}, {"last_iteration", t.last_iteration},
+                      {"level", t.level == TraceLevel::Exact ? "exact" : t.level == TraceLevel::Full ? "full" : "summary"},
+                      {"d", t.d}, {"n", t.n}, {"H", t.H}, {"B", t.B}, {"columns", trace_columns()}, {"rows", t.rows}};
+  if (t.level != TraceLevel::Summary) {
+    nlohmann::json states = nlohmann::json::array();
+    for (const auto& st : t.states) {
+      nlohmann::json s = {{"t", st.t}, {"theta", columns_json(st.theta)}, {"v", columns_json(st.v)}, {"y", columns_json(st.y)},
+                          {"d", columns_json(st.d)}, {"omega", st.omega}, {"trajectories", nlohmann::json::array()}};
+      for (const auto& tau : st.trajectories) s["trajectories"].push_back(trajectory_json(tau));
+      if (!st.initial_batch.empty()) {
+        s["initial_batch"] = nlohmann::json::array();
+        for (const auto& agent : st.initial_batch) {
+          nlohmann::json a = nlohmann::json::array();
+          for (const auto& tau : agent) a.push_back(trajectory_json(tau));
+          s["initial_batch"].push_back(a);
+        }
+      }
+      if (t.level == TraceLevel::Exact) {
+        const auto& e = st.exact;
+        s["exact"] = {{"grad_local", columns_json(e.grad_local)}, {"grad_global", columns_json(e.grad_global)},
+                      {"grad_at_mean", std::vector<double>(e.grad_at_mean.data(), e.grad_at_mean.data() + e.grad_at_mean.size())},
+                      {"agent_columns", {"lambda_min_F", "lambda_max_F", "var_g", "var_omega", "trace_cov_v_next",
+                                         "expected_increment2", "expected_error2"}},
+                      {"agent", columns_json(e.agent.transpose())}, {"value_at_mean_next", e.value_at_mean_next},
+                      {"expected_next_tracking_error", e.expected_next_tracking_error}};
+      }
+      states.push_back(std::move(s));
+    }
+    j["states"] = std::move(states);
+  }
+  return j.dump() + "\n";
+}
+
 }  // namespace mdnpg::core

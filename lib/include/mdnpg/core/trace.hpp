@@ -70,5 +70,8 @@ Trace read_trace(const std::string& path);
 
 /// CSV of the summary columns, with the configuration as a comment line.
 std::string trace_to_csv(const Trace& t);
+/// JSON of everything the trace holds: configuration, completeness, the summary rows and, at
+/// levels full and exact, every iteration's state (matrices as arrays of agent columns).
+std::string trace_to_json(const Trace& t);
 
 }  // namespace mdnpg::core
