@@ -3,4 +3,5 @@
 
 namespace mdnpg::tabular {
 MDNPG_EXACT_DECLARE(Quad, )
+template std::vector<Quad> value_hessian(const TabularMdp&, const SoftmaxPolicy<Quad>&);
 }  // namespace mdnpg::tabular

@@ -137,6 +137,7 @@ template class SoftmaxPolicy<long double>;
 template class SoftmaxPolicy<Quad>;
 template class SoftmaxPolicy<Dual<double>>;
 template class SoftmaxPolicy<Dual<long double>>;
+template class SoftmaxPolicy<Dual<Quad>>;
 template SoftmaxPolicy<double> tabular_softmax(int, int, std::vector<double>);
 template SoftmaxPolicy<long double> tabular_softmax(int, int, std::vector<long double>);
 template SoftmaxPolicy<Quad> tabular_softmax(int, int, std::vector<Quad>);

@@ -201,6 +201,12 @@ TEST(ExactTest, HessianByDualNumbersEqualsEnumerationAndDifferencesOfTheGradient
   }
   for (std::size_t i = 0; i < d; ++i)
     for (std::size_t j = 0; j < d; ++j) EXPECT_NEAR(Hd[i * d + j], Hd[j * d + i], 1e-13);  // symmetric
+  // The 113-bit Hessian: the double one carries the rounding of H sweeps of S A branch-term sums
+  // of size <= H^2 (second derivatives of V <= H^2 rmax): sum_bound(4 * 3 * 2 * 3 * 2, 16) ~ 1e-14.
+  const auto Hq = value_hessian(m, tabular_softmax(3, 2, std::vector<Quad>(th.begin(), th.end())));
+  std::vector<double> Hqd;
+  for (const auto& x : Hq) Hqd.push_back(to_double(x));
+  EXPECT_LT(max_mollified_error(Hd, Hqd), tol::sum_bound(4 * 3 * 2 * 3 * 2, 16.0));
 }
 
 TEST(ExactTest, ScoreProductMomentEqualsEnumeration) {

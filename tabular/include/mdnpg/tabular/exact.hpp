@@ -183,5 +183,6 @@ MDNPG_EXACT_DECLARE(long double, extern)
 MDNPG_EXACT_DECLARE(Quad, extern)
 extern template std::vector<double> value_hessian(const TabularMdp&, const SoftmaxPolicy<double>&);
 extern template std::vector<long double> value_hessian(const TabularMdp&, const SoftmaxPolicy<long double>&);
+extern template std::vector<Quad> value_hessian(const TabularMdp&, const SoftmaxPolicy<Quad>&);
 
 }  // namespace mdnpg::tabular
