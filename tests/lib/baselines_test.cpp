@@ -12,6 +12,7 @@
 #include "mdnpg/tabular/enumeration.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/exact.hpp"
+#include "support/graphs.hpp"
 #include "support/models.hpp"
 
 namespace mdnpg::core {
@@ -71,15 +72,7 @@ AgentModels tiny_models(int n, int S = 3, int A = 2, int H = 4) {
   return m;
 }
 
-Eigen::MatrixXd ring_W(int n) {
-  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i) {
-    W(i, i) += 1.0 / 3;
-    W(i, (i + 1) % n) += 1.0 / 3;
-    W(i, (i + n - 1) % n) += 1.0 / 3;
-  }
-  return W;
-}
+using test::ring_W;
 
 // ---------------------------------------------------------------------------------------------
 // 1. Entropy regularization

@@ -9,6 +9,7 @@
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/environments.hpp"
 #include "mdnpg/tabular/exact.hpp"
+#include "support/graphs.hpp"
 #include "support/models.hpp"
 
 namespace mdnpg::core {
@@ -21,15 +22,7 @@ AgentModels tiny_multitask(int n, int S = 4, int A = 3, int H = 5) {
   return m;
 }
 
-Eigen::MatrixXd ring_W(int n) {  // (I + A)/3, the paper's ring
-  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i) {
-    W(i, i) += 1.0 / 3;
-    W(i, (i + 1) % n) += 1.0 / 3;
-    W(i, (i + n - 1) % n) += 1.0 / 3;
-  }
-  return W;
-}
+using test::ring_W;
 
 TEST(MdnpgTest, AverageTrackingIdentitiesHoldAtEveryStep) {
   const auto m = tiny_multitask(5);

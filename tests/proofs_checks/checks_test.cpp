@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "mdnpg/proofs_checks/checks.hpp"
+#include "support/graphs.hpp"
 #include "support/models.hpp"
 
 namespace mdnpg::proofs_checks {
@@ -15,15 +16,7 @@ core::AgentModels tiny(int n) {
   return m;
 }
 
-Eigen::MatrixXd ring(int n) {
-  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i) {
-    W(i, i) += 1.0 / 3;
-    W(i, (i + 1) % n) += 1.0 / 3;
-    W(i, (i + n - 1) % n) += 1.0 / 3;
-  }
-  return W;
-}
+using test::ring_W;
 
 RunInstance instance(const Eigen::MatrixXd& W, double eta = 0.05) {
   core::MdnpgOptions o;
@@ -35,7 +28,7 @@ RunInstance instance(const Eigen::MatrixXd& W, double eta = 0.05) {
 }
 
 TEST(ChecksTest, StatementsHoldOnAPaperConformingRun) {
-  const auto r = instance(ring(5));
+  const auto r = instance(ring_W(5));
   const auto c = paper_constants(r);
   EXPECT_NEAR(c.rho, 1.0 / 3 + 2.0 / 3 * std::cos(2 * M_PI / 5), 1e-14);  // ring closed form (n = 5)
   EXPECT_EQ(c.G, 2.0);
@@ -48,12 +41,12 @@ TEST(ChecksTest, StatementsHoldOnAPaperConformingRun) {
 }
 
 TEST(ChecksTest, KeyEqFailsWithoutRowStochasticW) {
-  const auto r = instance(ring(5) * 1.05);  // W 1 = 1.05 * 1
+  const auto r = instance(ring_W(5) * 1.05);  // W 1 = 1.05 * 1
   EXPECT_GT(summarize(check_key_eq(r)).violations, 0);
 }
 
 TEST(ChecksTest, AverageTrackingFailsWithARowStochasticOnlyW) {
-  Eigen::MatrixXd W = ring(5);
+  Eigen::MatrixXd W = ring_W(5);
   W.row(0) << 0.8, 0.2, 0, 0, 0;  // rows sum to 1, columns do not
   const auto r = instance(W);
   EXPECT_GT(summarize(check_average_tracking(r)).violations, 0);
@@ -61,7 +54,7 @@ TEST(ChecksTest, AverageTrackingFailsWithARowStochasticOnlyW) {
 }
 
 TEST(ChecksTest, WrongConstantsMakeThePathwiseBoundsFail) {
-  const auto r = instance(ring(5), 0.2);
+  const auto r = instance(ring_W(5), 0.2);
   auto c = paper_constants(r);
   auto bad = c;
   bad.mu_F = 100 * c.mu_F;  // pretend H has a much smaller upper eigenvalue bound

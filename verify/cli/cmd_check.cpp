@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "command.hpp"
+#include "parse.hpp"
 #include "mdnpg/core/graph.hpp"
 #include "mdnpg/proofs_checks/checks.hpp"
 #include "mdnpg/tabular/environments.hpp"
@@ -98,13 +99,7 @@ Command make_check_command() {
     app.add_option("--csv", csv_file, "write one row per statement as CSV");
     app.add_option("--seed", seed, "root seed of the runs");
     app.add_flag("--list", list, "list the statements checked so far");
-    std::vector<std::string> rev(args.rbegin(), args.rend());
-    try {
-      app.parse(rev);
-    } catch (const CLI::CallForHelp&) {
-      out << app.help();
-      return kExitOk;
-    }
+    if (!parse_or_help(app, args, out)) return kExitOk;
     if (list) {
       for (const auto& s : statements()) out << s.label << "\n";
       return kExitOk;

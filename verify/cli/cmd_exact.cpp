@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "command.hpp"
+#include "parse.hpp"
 #include "mdnpg/tabular/environments.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/exact.hpp"
@@ -251,13 +252,7 @@ Command make_exact_command() {
     app.add_flag("--json", o.json_out, "print one JSON object (the pinned keys) instead of text");
     app.add_flag("--skip-variance", o.skip_variance, "do not compute the REINFORCE variance (O(S d) memory)");
     app.add_option("--write-model", o.write_model, "also write the model as JSON to this file");
-    std::vector<std::string> rev(args.rbegin(), args.rend());
-    try {
-      app.parse(rev);
-    } catch (const CLI::CallForHelp&) {
-      out << app.help();
-      return kExitOk;
-    }
+    if (!parse_or_help(app, args, out)) return kExitOk;
     // Validate and compute everything before writing anything.
     const Given given{app.count("--env") > 0, app.count("--horizon") > 0, app.count("--gamma") > 0,
                       app.count("--states") + app.count("--actions") + app.count("--branching") > 0};

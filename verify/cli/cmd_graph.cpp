@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "command.hpp"
+#include "parse.hpp"
 #include "mdnpg/core/graph.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/random.hpp"
@@ -258,13 +259,7 @@ Command make_graph_command() {
     app.add_flag("--allow-disconnected", o.allow_disconnected, "analyse a disconnected graph/W instead of rejecting it");
     app.add_flag("--json", o.json_out, "print one JSON object (the pinned keys of DESIGN.md) instead of text");
     app.add_option("--write", o.write, "also write W to this file ({\"W\"} for n <= 2000, else the sparse layout)");
-    std::vector<std::string> rev(args.rbegin(), args.rend());
-    try {
-      app.parse(rev);
-    } catch (const CLI::CallForHelp&) {
-      out << app.help();
-      return kExitOk;
-    }
+    if (!parse_or_help(app, args, out)) return kExitOk;
 
     // Validate and compute everything before writing anything.
     AnalysisOptions ao;

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "command.hpp"
+#include "parse.hpp"
 #include "mdnpg/core/baselines.hpp"
 #include "mdnpg/core/graph.hpp"
 #include "mdnpg/core/mdnpg.hpp"
@@ -165,13 +166,7 @@ Command make_run_command() {
                    "summary (scalars), full (also theta^t, v^t, y^{t+1}, d^t) or exact (also the exact gradients, Fisher "
                    "spectra, Var(g_i), Var(omega), conditional moments of v and E[tracking|F_t]; costly)")
         ->check(CLI::IsMember({"summary", "full", "exact"}));
-    std::vector<std::string> rev(args.rbegin(), args.rend());
-    try {
-      app.parse(rev);
-    } catch (const CLI::CallForHelp&) {
-      out << app.help();
-      return kExitOk;
-    }
+    if (!parse_or_help(app, args, out)) return kExitOk;
     apply_algorithm(o);
     o.mdnpg.seed = o.seed;
     if (!app.count("--momentum") && (o.env == "gridworld" || o.env == "gridworld-unit")) o.mdnpg.momentum = 0.6;  // fig. singleagent1

@@ -4,6 +4,7 @@
 #include <ostream>
 
 #include "command.hpp"
+#include "parse.hpp"
 #include "mdnpg/core/trace.hpp"
 
 namespace mdnpg::cli {
@@ -18,13 +19,7 @@ Command make_trace_command() {
     app.add_option("file", file, "trace file")->required();
     app.add_option("--csv", csv, "write the per-iteration columns as CSV (default: print a summary)");
     app.add_option("--json", json_out, "write everything the trace holds (rows, and states at levels full/exact) as JSON");
-    std::vector<std::string> rev(args.rbegin(), args.rend());
-    try {
-      app.parse(rev);
-    } catch (const CLI::CallForHelp&) {
-      out << app.help();
-      return kExitOk;
-    }
+    if (!parse_or_help(app, args, out)) return kExitOk;
     const auto t = core::read_trace(file);
     if (!t.complete)
       err << "mdnpg trace: warning: the run was interrupted; the trace is complete up to iteration " << t.last_iteration << "\n";
