@@ -194,7 +194,9 @@ Command make_run_command() {
     if (own_loop && o.trace_level == "exact")
       throw InvalidInput("options", "--trace-level", "", "exact", "summary or full for " + o.algorithm + " (exact is for the MDNPG loop)");
     // The paper's output rule: theta_out = theta_i^t with (i, t) uniform, drawn before the run.
-    const auto [out_i, out_t] = core::draw_output_index(static_cast<int>(W.rows()), o.mdnpg.iterations, o.seed);
+    // Centralized methods keep one iterate (n = 1 semantics): the rule draws over t only.
+    const bool centralized = o.algorithm == "centralized-pg" || o.algorithm == "centralized-npg";
+    const auto [out_i, out_t] = core::draw_output_index(centralized ? 1 : static_cast<int>(W.rows()), o.mdnpg.iterations, o.seed);
     std::vector<double> theta_out;
     // The complete configuration, recorded in the trace header and in the CSV/JSON outputs.
     const json cfg = {{"env", o.env}, {"rewards", o.rewards}, {"algorithm", o.algorithm}, {"topology", topo.description},
@@ -222,7 +224,7 @@ Command make_run_command() {
                                                       static_cast<int>(W.rows()), models.mdps[0].horizon(), B0);
         trace->append(r, &st);
       }
-      if (r.t == ot) theta_out.assign(st.theta.col(oi).data(), st.theta.col(oi).data() + st.theta.rows());
+      if (r.t == ot && oi < st.theta.cols()) theta_out.assign(st.theta.col(oi).data(), st.theta.col(oi).data() + st.theta.rows());
     };
     const std::vector<double> theta0(static_cast<std::size_t>(models.parametrization->num_params()), 0.0);
     core::MdnpgResult res;
