@@ -5,26 +5,14 @@ Run as: python3 test_cli_basics.py <path to mdnpg> <reference data dir>
 """
 import json
 import os
-import subprocess
 import sys
 import tempfile
 
-MDNPG = sys.argv[1]
-passed, failed = 0, 0
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cli_harness import check, finish, run  # noqa: E402
 
 
-def run(*args):
-    p = subprocess.run([MDNPG, *args], capture_output=True, text=True, timeout=300)
-    return p.returncode, p.stdout, p.stderr
 
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAIL {name}: {detail}")
 
 
 tmp = tempfile.mkdtemp(prefix="mdnpg-cli-")
@@ -112,5 +100,4 @@ for prec in ["double", "long-double", "quad"]:
 # |V| <= 100 steps of |r| <= 1; the double DP error is <= H * S * A * u * |V| ~ 1e-11 relative.
 check("precisions agree", None not in vals and abs(vals[0] - vals[2]) <= 1e-11 * max(1, abs(vals[2])), str(vals))
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

@@ -4,27 +4,15 @@ the pinned exit codes for invalid options, traces (complete, interrupted, corrup
 Run as: python3 test_run_cli.py <path to mdnpg> <reference data dir>
 """
 import os
-import subprocess
 import sys
 import tempfile
 
-MDNPG = sys.argv[1]
-passed, failed = 0, 0
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cli_harness import check, finish, run  # noqa: E402
+
 tmp = tempfile.mkdtemp(prefix="mdnpg-run-")
 
 
-def run(*args):
-    p = subprocess.run([MDNPG, *args], capture_output=True, text=True, timeout=600)
-    return p.returncode, p.stdout, p.stderr
-
-
-def check(name, cond, detail=""):
-    global passed, failed
-    if cond:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAIL {name}: {detail}")
 
 
 def read(path):
@@ -88,5 +76,4 @@ check("corrupted trace rejected with exit 2", rc == 2 and ("checksum" in err or 
 rc, out, err = run("trace", os.path.join(tmp, "missing.trace"))
 check("missing trace exit 2", rc == 2, err)
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(1 if failed else 0)
+finish()

@@ -19,6 +19,15 @@ IterationState baseline_state(int t, const Eigen::MatrixXd& Theta) {
   return IterationState{t, Theta, nan, nan, nan, {}, {}, {}, {}};
 }
 
+/// Records iteration t of a baseline and tells the caller (iterates, trace callback, progress).
+void report(MdnpgResult& res, const RunControl& ctl, IterationRecord r, const Eigen::MatrixXd& Theta, int T) {
+  res.records.push_back(std::move(r));
+  const int t = res.records.back().t;
+  if (ctl.keep_iterates) res.theta_history.push_back(Theta);
+  if (ctl.on_iteration) ctl.on_iteration(res.records.back(), baseline_state(t, Theta));
+  if (ctl.progress) ctl.progress(t, T);
+}
+
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using tabular::SoftmaxPolicy;
@@ -265,10 +274,7 @@ MdnpgResult run_entropy_regularized_pg(const AgentModels& models, const Communic
     auto r = common_record(models, t, Theta, Theta_next, G, o.step_size);
     r.estimator_error = (G - Gex).squaredNorm();
     r.mean_estimator_error = (G - Gex).rowwise().mean().squaredNorm();
-    res.records.push_back(r);
-    if (ctl.keep_iterates) res.theta_history.push_back(Theta);
-    if (ctl.on_iteration) ctl.on_iteration(res.records.back(), baseline_state(t, Theta));
-    if (ctl.progress) ctl.progress(t, o.iterations);
+    report(res, ctl, r, Theta, o.iterations);
     Theta = Theta_next;
   }
   res.theta_final = Theta;
@@ -327,10 +333,7 @@ MdnpgResult run_centralized_exact(const AgentModels& models, const std::vector<d
     auto r = common_record(models, t, Theta, Theta_next, D, o.step_size);
     r.estimator_error = 0;  // the direction uses grad V exactly
     r.mean_estimator_error = 0;
-    res.records.push_back(r);
-    if (ctl.keep_iterates) res.theta_history.push_back(Theta);
-    if (ctl.on_iteration) ctl.on_iteration(res.records.back(), baseline_state(t, Theta));
-    if (ctl.progress) ctl.progress(t, o.iterations);
+    report(res, ctl, r, Theta, o.iterations);
     Theta = Theta_next;
   }
   res.theta_final = Theta;
@@ -405,10 +408,7 @@ MdnpgResult run_srvr_npg(const AgentModels& models, const std::vector<double>& t
     r.estimator_error = (as_vec(v) - as_vec(an.gradient)).squaredNorm();
     r.mean_estimator_error = r.estimator_error;
     r.omega_mean = omega;
-    res.records.push_back(r);
-    if (ctl.keep_iterates) res.theta_history.push_back(Theta);
-    if (ctl.on_iteration) ctl.on_iteration(res.records.back(), baseline_state(t, Theta));
-    if (ctl.progress) ctl.progress(t, o.iterations);
+    report(res, ctl, r, Theta, o.iterations);
     p_prev = p;
     Theta = Theta_next;
   }
@@ -497,10 +497,7 @@ MdnpgResult run_ppo_clip(const AgentModels& models, const std::vector<double>& t
     }
     const MatrixXd Theta_next = as_vec(th);
     const MatrixXd D = (Theta_next - Theta) / o.step_size;
-    res.records.push_back(common_record(models, t, Theta, Theta_next, D, o.step_size));
-    if (ctl.keep_iterates) res.theta_history.push_back(Theta);
-    if (ctl.on_iteration) ctl.on_iteration(res.records.back(), baseline_state(t, Theta));
-    if (ctl.progress) ctl.progress(t, o.iterations);
+    report(res, ctl, common_record(models, t, Theta, Theta_next, D, o.step_size), Theta, o.iterations);
     Theta = Theta_next;
   }
   res.theta_final = Theta;
