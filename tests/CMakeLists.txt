@@ -24,7 +24,7 @@ endif()
 
 file(GLOB PROPERTY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/properties/*_test.cpp)
 if(PROPERTY_TESTS)
-  mdnpg_add_test(property_tests SOURCES ${PROPERTY_TESTS} DEPS mdnpg::core mdnpg::tabular LABELS property)
+  mdnpg_add_test(property_tests SOURCES ${PROPERTY_TESTS} DEPS mdnpg::proofs_checks mdnpg::core mdnpg::tabular LABELS property)
 endif()
 
 file(GLOB CHECK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/proofs_checks/*_test.cpp)

@@ -1,7 +1,9 @@
 #include "mdnpg/proofs_checks/check_result.hpp"
 
 #include <cmath>
+#include <boost/math/distributions/students_t.hpp>
 #include <limits>
+#include <numeric>
 
 namespace mdnpg::proofs_checks {
 
@@ -62,13 +64,78 @@ CheckResult check_le(std::string label, std::string equation, double lhs, double
   r.slack = rhs - lhs;
   r.tolerance = tolerance >= 0 ? tolerance : 1e-12 * std::abs(rhs) + 1e-14;
   // Both sides at rounding level (e.g. a consensus error after mixing by J/n, whose bound is 0):
-  // equality, ratio 1, rather than 0/0 or tiny/0 = inf.
-  r.ratio = (std::abs(rhs) <= r.tolerance && std::abs(lhs) <= r.tolerance) ? 1.0 : safe_ratio(lhs, rhs);
+  // the statement holds trivially; ratio 0 (rather than 0/0 or tiny/0 = inf) so that a trivial
+  // instance never hides the worst ratio of the informative ones.
+  const bool trivial = std::abs(rhs) <= r.tolerance && std::abs(lhs) <= r.tolerance;
+  r.ratio = trivial ? 0.0 : safe_ratio(lhs, rhs);
   r.witness = std::move(witness);
-  if (!(lhs <= rhs + r.tolerance)) r.verdict = Verdict::Fails;
+  if (trivial) {
+    r.verdict = Verdict::Holds;
+    r.witness += " (both sides at rounding level: holds trivially)";
+  } else if (!(lhs <= rhs + r.tolerance)) r.verdict = Verdict::Fails;
   else if (lhs > 0 && rhs >= 1e3 * lhs) r.verdict = Verdict::Vacuous;
   else if (r.ratio >= 1.0 - 1e-6) r.verdict = Verdict::Tight;
   else r.verdict = Verdict::Holds;
+  return r;
+}
+
+CheckResult check_mean_le(std::string label, std::string equation, const std::vector<double>& lhs,
+                          const std::vector<double>& rhs, std::string witness) {
+  CheckResult r;
+  r.label = std::move(label);
+  r.equation = std::move(equation);
+  r.kind = CheckKind::MonteCarloInequality;
+  r.witness = std::move(witness);
+  const std::size_t R = lhs.size();
+  r.samples = static_cast<int>(R);
+  if (R < 2 || rhs.size() != R) {
+    r.verdict = Verdict::NotApplicable;
+    r.witness += " (needs >= 2 paired samples)";
+    return r;
+  }
+  double ml = 0, mr = 0, md = 0;
+  for (std::size_t k = 0; k < R; ++k) {
+    ml += lhs[k];
+    mr += rhs[k];
+    md += rhs[k] - lhs[k];
+  }
+  ml /= static_cast<double>(R);
+  mr /= static_cast<double>(R);
+  md /= static_cast<double>(R);
+  double var = 0;
+  for (std::size_t k = 0; k < R; ++k) var += (rhs[k] - lhs[k] - md) * (rhs[k] - lhs[k] - md);
+  var /= static_cast<double>(R - 1);
+  const boost::math::students_t dist(static_cast<double>(R - 1));
+  const double q = boost::math::quantile(boost::math::complement(dist, 0.025));
+  const double half = q * std::sqrt(var / static_cast<double>(R));
+  r.lhs = ml;
+  r.rhs = mr;
+  r.slack = md;
+  r.ci_low = md - half;
+  r.ci_high = md + half;
+  r.ratio = safe_ratio(ml, mr);
+  // Rounding in the sums: R additions of terms of size max(|lhs|, |rhs|).
+  r.tolerance = 4.0 * static_cast<double>(R) * std::numeric_limits<double>::epsilon() * std::max(std::abs(ml), std::abs(mr));
+  if (!std::isfinite(r.ci_low) || !std::isfinite(r.ci_high)) r.verdict = Verdict::Fails;  // NaN / inf in a sample
+  else if (r.ci_high < -r.tolerance) r.verdict = Verdict::Fails;  // the whole interval below 0
+  else if (ml > 0 && mr >= 1e3 * ml) r.verdict = Verdict::Vacuous;
+  else if (r.ratio >= 1.0 - 1e-6) r.verdict = Verdict::Tight;
+  else r.verdict = Verdict::Holds;
+  return r;
+}
+
+CheckResult check_condition(std::string label, std::string equation, double lhs, double rhs, std::string witness) {
+  CheckResult r;
+  r.label = std::move(label);
+  r.equation = std::move(equation);
+  r.kind = CheckKind::Arithmetic;
+  r.lhs = lhs;
+  r.rhs = rhs;
+  r.slack = rhs - lhs;
+  r.ratio = safe_ratio(lhs, rhs);
+  r.tolerance = 0;  // a condition on exact arithmetic of constants: no rounding allowance
+  r.witness = std::move(witness);
+  r.verdict = lhs <= rhs ? Verdict::Holds : Verdict::Fails;  // NaN fails
   return r;
 }
 

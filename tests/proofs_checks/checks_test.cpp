@@ -2,7 +2,11 @@
 // statement's premise (or a wrong constant) must make it fail.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "mdnpg/proofs_checks/checks.hpp"
+#include "mdnpg/proofs_checks/suite.hpp"
+#include "mdnpg/tabular/error.hpp"
 #include "support/graphs.hpp"
 #include "support/models.hpp"
 
@@ -80,11 +84,55 @@ TEST(CheckResultTest, VerdictsAndRatios) {
   EXPECT_EQ(check_le("x", "", 1.1, 1.0, -1, "").verdict, Verdict::Fails);
   EXPECT_EQ(check_le("x", "", NAN, 1.0, -1, "").verdict, Verdict::Fails);  // NaN never passes
   const auto z = check_le("x", "", 1e-30, 0.0, -1, "");                    // both at rounding level
-  EXPECT_EQ(z.ratio, 1.0);
-  EXPECT_EQ(z.verdict, Verdict::Tight);
+  EXPECT_EQ(z.ratio, 0.0);  // trivial: reported as holding, never as the worst ratio
+  EXPECT_EQ(z.verdict, Verdict::Holds);
   EXPECT_EQ(check_identity("x", "", 1.0, 1.0 + 1e-16, 1e-15, "").verdict, Verdict::Holds);
   EXPECT_EQ(check_identity("x", "", 1.0, 1.0 + 1e-14, 1e-15, "").verdict, Verdict::Fails);
   EXPECT_EQ(check_identity("x", "", NAN, NAN, 1.0, "").verdict, Verdict::Fails);
+}
+
+}  // namespace
+}  // namespace mdnpg::proofs_checks
+
+namespace mdnpg::proofs_checks {
+namespace {
+
+TEST(CheckResultTest, MonteCarloComparisonUsesThePairedStudentInterval) {
+  // Differences rhs - lhs = {1, 2, 3}: mean 2, s = 1. With 2 degrees of freedom the Student
+  // quantile has the closed form t_p = (2p - 1) sqrt(2 / (4p(1-p))); p = 0.975 gives 4.30265...
+  // Half-width t / sqrt(3); tolerance: a few ulps of Boost's quantile (~1e-15 relative).
+  const double t = 0.95 * std::sqrt(2.0 / (4 * 0.975 * 0.025));
+  const auto r = check_mean_le("m", "", {0, 0, 0}, {1, 2, 3}, "");
+  EXPECT_EQ(r.samples, 3);
+  EXPECT_NEAR(r.slack, 2.0, 1e-15);
+  EXPECT_NEAR(r.ci_high - r.slack, t / std::sqrt(3.0), 1e-13);
+  EXPECT_NEAR(r.slack - r.ci_low, t / std::sqrt(3.0), 1e-13);
+  EXPECT_NE(r.verdict, Verdict::Fails);  // the interval contains values above 0
+  // Negative control: the whole interval below 0 fails; an interval straddling 0 does not.
+  EXPECT_EQ(check_mean_le("m", "", {2, 2.1, 2.2}, {1, 1, 1}, "").verdict, Verdict::Fails);
+  EXPECT_NE(check_mean_le("m", "", {0.5, 1.5, 1.0}, {1, 1, 1}, "").verdict, Verdict::Fails);
+  EXPECT_EQ(check_mean_le("m", "", {NAN, 0}, {1, 1}, "").verdict, Verdict::Fails);
+  EXPECT_EQ(check_mean_le("m", "", {0}, {1}, "").verdict, Verdict::NotApplicable);  // R < 2
+}
+
+TEST(CheckResultTest, ConditionsHoldOrFailExactly) {
+  EXPECT_EQ(check_condition("c", "", 1.0, 1.0, "").verdict, Verdict::Holds);
+  EXPECT_EQ(check_condition("c", "", std::nextafter(1.0, 2.0), 1.0, "").verdict, Verdict::Fails);
+  EXPECT_EQ(check_condition("c", "", NAN, 1.0, "").verdict, Verdict::Fails);
+}
+
+TEST(RegistryTest, LabelsAreUniqueAndEveryStatementRunsOnTheQuickSuite) {
+  const auto ctx = make_suite("quick", 3);
+  std::set<std::string> seen;
+  for (const auto& s : statements()) {
+    EXPECT_TRUE(seen.insert(s.label).second) << "duplicate label " << s.label;
+    EXPECT_EQ(find_statement(s.label), &s);
+    const auto res = s.run(ctx);
+    EXPECT_FALSE(res.empty()) << s.label << " evaluated nothing on the quick suite";
+    for (const auto& r : res) EXPECT_EQ(r.label, s.label) << "a result of " << s.label << " carries another label";
+  }
+  EXPECT_EQ(find_statement("no such label"), nullptr);
+  EXPECT_THROW(make_suite("huge", 0), InvalidInput);
 }
 
 }  // namespace

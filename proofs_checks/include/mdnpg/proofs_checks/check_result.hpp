@@ -4,7 +4,9 @@
 // Checks of individual lemmas (issue 5) build on these; no check prints or uses gtest.
 #pragma once
 
+#include <cmath>
 #include <string>
+#include <vector>
 
 namespace mdnpg::proofs_checks {
 
@@ -28,6 +30,10 @@ struct CheckResult {
   double tolerance = 0;   ///< the derived tolerance the verdict used
   Verdict verdict = Verdict::NotApplicable;
   std::string witness;    ///< instance description, small enough to rerun
+  /// Monte Carlo statements: the 95% confidence interval of the mean paired difference
+  /// rhs - lhs over `samples` independent runs (NaN otherwise).
+  double ci_low = NAN, ci_high = NAN;
+  int samples = 0;
   bool passed() const { return verdict != Verdict::Fails; }
 };
 
@@ -38,7 +44,22 @@ CheckResult check_identity(std::string label, std::string equation, double lhs, 
 /// lhs <= rhs + tolerance (CHECKLIST §0.5 [PATH]: tolerance = 1e-12 |rhs| + 1e-14 by default
 /// when the caller passes a negative tolerance). Verdict Tight when lhs/rhs >= 1 - 1e-6 and
 /// Vacuous when rhs >= 1e3 lhs > 0.
+/// When both sides are at rounding level (|lhs|, |rhs| <= tolerance) the result holds trivially,
+/// with ratio 0.
 CheckResult check_le(std::string label, std::string equation, double lhs, double rhs, double tolerance,
                      std::string witness);
+
+/// [MC] E[lhs] <= E[rhs] from R paired samples (lhs_k, rhs_k), k = 1..R, of independent runs
+/// (CHECKLIST §0.5): the paired differences rhs_k - lhs_k have mean m and a 95% Student-t
+/// confidence interval [m - t s/sqrt(R), m + t s/sqrt(R)] (Boost.Math students_t, R - 1 degrees of
+/// freedom). Fails only when the whole interval lies below 0. lhs, rhs are the sample means;
+/// ratio = mean lhs / mean rhs; Vacuous when mean rhs >= 1e3 mean lhs. Needs R >= 2.
+CheckResult check_mean_le(std::string label, std::string equation, const std::vector<double>& lhs,
+                          const std::vector<double>& rhs, std::string witness);
+
+/// [ARITH] a computed condition (e.g. a step-size bound of a lemma) for a configuration: holds
+/// when `condition` is true; lhs and rhs are the two sides of the condition as numbers
+/// (lhs <= rhs is the condition), reported with ratio and slack.
+CheckResult check_condition(std::string label, std::string equation, double lhs, double rhs, std::string witness);
 
 }  // namespace mdnpg::proofs_checks

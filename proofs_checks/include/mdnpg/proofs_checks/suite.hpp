@@ -1,0 +1,63 @@
+// The statement registry and the instances a suite checks them on (issue 5).
+//
+// A Statement is one labelled claim of the paper (its LaTeX label) with a function that checks it
+// on a SuiteContext: the built-in runs (single MDNPG runs with every iterate and the exact detail
+// of CHECKLIST §11, for identities, pathwise and conditional statements and the path-local
+// assumptions) and ensembles (R independent runs of one configuration, for the Monte Carlo
+// statements). The same Statement functions are called by the GoogleTest suite on fixed
+// instances, by the RapidCheck properties on random ones, and by `mdnpg check`.
+//
+// The registry is the concatenation of groups, one per family of statements, each defined in its
+// own registry_*.cpp next to the checks it registers (so the groups can grow independently).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mdnpg/proofs_checks/check_result.hpp"
+#include "mdnpg/proofs_checks/instance.hpp"
+
+namespace mdnpg::proofs_checks {
+
+/// R independent runs of one configuration (seeds derive_seed(root, k)), for [MC] statements.
+struct Ensemble {
+  std::string description;  ///< the configuration (model, graph, parameters, root seed)
+  std::vector<RunInstance> runs;
+};
+
+/// Everything a suite checks the statements on.
+struct SuiteContext {
+  std::string suite = "default";  ///< quick | default | full
+  std::uint64_t seed = 0;         ///< the root seed every instance derives from
+  std::vector<RunInstance> runs;
+  std::vector<Ensemble> ensembles;
+};
+
+/// The built-in instances of a suite (deterministic in `seed`): multi-task Garnets on the paper's
+/// three topologies (the released code's W), a collaborative product-policy model, and ensembles
+/// of a small configuration for the Monte Carlo statements. quick: short runs, small ensembles;
+/// full: longer runs and larger ensembles. Throws InvalidInput for an unknown suite name.
+SuiteContext make_suite(const std::string& suite, std::uint64_t seed);
+
+/// One labelled statement of the paper.
+struct Statement {
+  std::string label;      ///< the paper's LaTeX label (or the CHECKLIST name where it has none)
+  std::string reference;  ///< where it is in the paper / CHECKLIST, e.g. "Lemma tracking, eq. Y2 (CHECKLIST 7.2)"
+  CheckKind kind = CheckKind::Identity;
+  std::function<std::vector<CheckResult>(const SuiteContext&)> run;
+};
+
+/// Every statement, in the paper's order of appearance (the groups below, concatenated).
+const std::vector<Statement>& statements();
+/// The statement with this label, or nullptr.
+const Statement* find_statement(const std::string& label);
+
+// The groups (one registry_*.cpp each).
+std::vector<Statement> consensus_statements();  ///< key eq, average tracking, eq d, errorX, eig of H
+std::vector<Statement> model_statements();      ///< assumptions, modelling identities, Lemmas 1 and 2, FIM
+std::vector<Statement> path_statements();       ///< ascent, tracking, Xin's Lemma 6, accumulated errors, Jiang's Lemma 8
+std::vector<Statement> theorem_statements();    ///< Theorem conditions and bound, Remark, Corollary, rate algebra
+
+}  // namespace mdnpg::proofs_checks

@@ -1,0 +1,25 @@
+#include <algorithm>
+
+#include "mdnpg/proofs_checks/suite.hpp"
+
+namespace mdnpg::proofs_checks {
+
+const std::vector<Statement>& statements() {
+  static const std::vector<Statement> all = [] {
+    std::vector<Statement> s;
+    for (auto group : {model_statements, consensus_statements, path_statements, theorem_statements}) {
+      auto g = group();
+      s.insert(s.end(), std::make_move_iterator(g.begin()), std::make_move_iterator(g.end()));
+    }
+    return s;
+  }();
+  return all;
+}
+
+const Statement* find_statement(const std::string& label) {
+  const auto& s = statements();
+  const auto it = std::find_if(s.begin(), s.end(), [&](const Statement& x) { return x.label == label; });
+  return it == s.end() ? nullptr : &*it;
+}
+
+}  // namespace mdnpg::proofs_checks
