@@ -1,6 +1,8 @@
 #include "mdnpg/proofs_checks/instance.hpp"
 
 #include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
 
 #include "mdnpg/tabular/error.hpp"
 
@@ -41,6 +43,28 @@ PaperConstants paper_constants(const RunInstance& r) {
   const auto& par = *r.models.parametrization;
   // ||e_a - pi||^2 < 2 per softmax block (B14); a product policy has one block per agent.
   c.G = 2.0 * static_cast<double>(par.kind() == tabular::PolicyKind::ProductSoftmax ? par.agent_blocks().size() : 1);
+  c.n = static_cast<int>(r.W.rows());
+  c.baseline = r.options.baseline;
+  c.R = 0;
+  for (const auto& m : r.models.mdps) {
+    c.H = std::max(c.H, m.horizon());
+    c.gamma = std::max(c.gamma, m.gamma());
+    const auto range = m.reward_range();
+    c.R = std::max({c.R, std::abs(range.min), std::abs(range.max)});
+  }
+  const double H = c.H, b = std::abs(c.baseline), one_minus_gamma = 1.0 - c.gamma;
+  c.L = c.R * H * (c.M + H * c.G) / one_minus_gamma;
+  c.L_g = H * c.M * (c.R + b) / one_minus_gamma;
+  c.C_g = H * std::sqrt(c.G) * (c.R + b) / one_minus_gamma;
+  for (const auto& st : r.states) {
+    if (st.exact.agent.size() == 0) continue;
+    c.W_omega_path = std::max(c.W_omega_path, st.exact.agent.col(3).maxCoeff());
+    c.nubar2_path = std::max(c.nubar2_path, st.exact.agent.col(2).mean());
+  }
+  c.C_omega2 = H * (2 * H * c.G + c.M) * (c.W_omega_path + 1);
+  c.Phi2 = c.L_g * c.L_g + c.C_g * c.C_g * c.C_omega2;
+  c.kappa_F = c.G / c.mu_F;
+  c.nubar2_Cg = c.C_g * c.C_g;
   return c;
 }
 

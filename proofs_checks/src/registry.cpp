@@ -7,7 +7,8 @@ namespace mdnpg::proofs_checks {
 const std::vector<Statement>& statements() {
   static const std::vector<Statement> all = [] {
     std::vector<Statement> s;
-    for (auto group : {model_statements, consensus_statements, path_statements, theorem_statements}) {
+    for (auto group : {assumption_statements, model_statements, consensus_statements, ascent_statements, path_statements,
+                       theorem_statements}) {
       auto g = group();
       s.insert(s.end(), std::make_move_iterator(g.begin()), std::make_move_iterator(g.end()));
     }

@@ -36,6 +36,19 @@ TEST(ChecksTest, StatementsHoldOnAPaperConformingRun) {
   const auto c = paper_constants(r);
   EXPECT_NEAR(c.rho, 1.0 / 3 + 2.0 / 3 * std::cos(2 * M_PI / 5), 1e-14);  // ring closed form (n = 5)
   EXPECT_EQ(c.G, 2.0);
+  // B14 by hand for H = 4, gamma = 0.9, b = 0, G = 2, M = 1/2: L = R 4 (0.5 + 8)/0.1 = 340 R,
+  // L_g = 4 (0.5) R / 0.1 = 20 R, C_g = 4 sqrt(2) R / 0.1; a few roundings: 1e-13 relative.
+  const double R = c.R;
+  EXPECT_GT(R, 0.0);
+  EXPECT_NEAR(c.L, 340 * R, 1e-13 * 340 * R);
+  EXPECT_NEAR(c.L_g, 20 * R, 1e-13 * 20 * R);
+  EXPECT_NEAR(c.C_g, 40 * std::sqrt(2.0) * R, 1e-13 * 57 * R);
+  EXPECT_GT(c.W_omega_path, 0.0);  // the iterates move, so omega is not identically 1
+  EXPECT_NEAR(c.C_omega2, 4 * (16 + 0.5) * (c.W_omega_path + 1), 1e-13 * c.C_omega2);
+  EXPECT_NEAR(c.Phi2, c.L_g * c.L_g + c.C_g * c.C_g * c.C_omega2, 1e-13 * c.Phi2);
+  EXPECT_NEAR(c.kappa_F, 20.0, 1e-14);
+  EXPECT_GT(c.nubar2_path, 0.0);
+  EXPECT_LE(c.nubar2_path, c.nubar2_Cg);  // Var(g) <= E||g||^2 <= C_g^2
   for (const auto& res : {check_key_eq(r), check_average_tracking(r), check_eq_d(r, c), check_error_x(r, c),
                           check_error_x2(r, c), check_eig_of_h(r, c)}) {
     const auto s = summarize(res);
