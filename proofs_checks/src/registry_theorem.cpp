@@ -1,7 +1,124 @@
+// The theorem group: Theorem `main result` (conditions, invoked conditions, bound inside and
+// outside its conditions), Corollary `corollary`, the Remarks after the Theorem and the Corollary.
 #include "mdnpg/proofs_checks/suite.hpp"
+#include "mdnpg/proofs_checks/theorem_checks.hpp"
+#include "mdnpg/tabular/error.hpp"
+#include "mdnpg/tabular/random.hpp"
 
 namespace mdnpg::proofs_checks {
+namespace {
 
-std::vector<Statement> theorem_statements() { return {}; }
+void append(std::vector<CheckResult>& all, std::vector<CheckResult> r) { all.insert(all.end(), r.begin(), r.end()); }
+
+/// An ensemble like `base` but at parameters inside the Theorem's conditions: eta = eta_max/2 with
+/// the path-local constants of base's first run (a larger eta moves more, so its W_omega is an
+/// over-estimate for the new runs and eta_max an under-estimate), beta = 1/(2n) in
+/// [beta_min(eta) = 1/(4n), 1/n), B = 1. check_theorem_bound re-checks the conditions with the
+/// new runs' own constants.
+Ensemble inside_conditions(const Ensemble& base) {
+  const auto& r0 = base.runs.front();
+  const auto k = theorem_constants(paper_constants(r0), r0, delta_upper_crude(r0), false);
+  Ensemble e;
+  auto o = r0.options;
+  o.step_size = 0.5 * k.eta_max;
+  o.momentum = 0.5 / k.n;
+  o.batch_size = 1;
+  e.description = base.description + " at Theorem-admissible eta = eta_max/2 = " + format_value(o.step_size) +
+                  ", beta = 1/(2n) = " + format_value(o.momentum);
+  for (std::size_t j = 0; j < base.runs.size(); ++j) {
+    o.seed = base.runs[j].options.seed;
+    e.runs.push_back(make_run_instance(r0.models, r0.W, o, r0.theta0, e.description + ", seed " + std::to_string(o.seed)));
+  }
+  return e;
+}
+
+template <class F>
+std::vector<CheckResult> per_run(const SuiteContext& ctx, F f) {
+  std::vector<CheckResult> all;
+  for (const auto& r : ctx.runs) {
+    const auto c = paper_constants(r);
+    append(all, f(r, c));
+  }
+  return all;
+}
+}  // namespace
+
+std::vector<Statement> theorem_statements() {
+  return {
+      {"main result: conditions (global constants)",
+       "Theorem main result with the paper's constants at their sup values (W_omega = sup Var(omega)): an admissible eta exists (CHECKLIST 10.1)",
+       CheckKind::Arithmetic,
+       [](const SuiteContext& ctx) {
+         return per_run(ctx, [](const RunInstance& r, const PaperConstants& c) {
+           return check_theorem_invoked_conditions(theorem_constants(c, r, delta_upper_crude(r), true), r.description);
+         });
+       }},
+      {"main result: invoked conditions",
+       "Theorem main result (path-local constants): its eta bound is admissible and implies the bounds of Lemmas ascent and tracking (CHECKLIST 10.1)",
+       CheckKind::Arithmetic,
+       [](const SuiteContext& ctx) {
+         return per_run(ctx, [](const RunInstance& r, const PaperConstants& c) {
+           return check_theorem_invoked_conditions(theorem_constants(c, r, delta_upper_crude(r), false), r.description);
+         });
+       }},
+      {"main result", "Theorem main result, inside its conditions (CHECKLIST 10.2)", CheckKind::MonteCarloInequality,
+       [](const SuiteContext& ctx) {
+         std::vector<CheckResult> all;
+         for (const auto& e : ctx.ensembles) append(all, check_theorem_bound(inside_conditions(e), "main result", true));
+         return all;
+       }},
+      {"main result (outside its conditions)",
+       "Theorem main result's bound evaluated on runs whose eta, beta violate its conditions (informative)",
+       CheckKind::MonteCarloInequality,
+       [](const SuiteContext& ctx) {
+         std::vector<CheckResult> all;
+         for (const auto& e : ctx.ensembles) append(all, check_theorem_bound(e, "main result (outside its conditions)", false));
+         return all;
+       }},
+      {"remark: steady state", "Remark after Theorem main result: the steady-state error decreases with n; small beta reduces rho's impact",
+       CheckKind::Arithmetic,
+       [](const SuiteContext& ctx) {
+         const auto& r = ctx.runs.front();
+         const auto k = theorem_constants(paper_constants(r), r, delta_upper_crude(r), false);
+         std::vector<CheckResult> all;
+         append(all, check_steady_state_decreases_in_n("ring W = (I + A)/3", rho_ring, 32, k.nubar2, k.kappa_F));
+         append(all, check_steady_state_decreases_in_n("complete graph W = J/n", rho_complete, 32, k.nubar2, k.kappa_F));
+         return all;
+       }},
+      {"corollary: theorem conditions", "Corollary corollary: its choices of eta, beta satisfy the Theorem's conditions (CHECKLIST 10.4 b)",
+       CheckKind::Arithmetic,
+       [](const SuiteContext& ctx) {
+         return per_run(ctx, [](const RunInstance& r, const PaperConstants& c) {
+           return check_corollary_conditions(theorem_constants(c, r, delta_upper_crude(r), false), r.description);
+         });
+       }},
+      {"corollary", "Corollary corollary: the Theorem's bound at its choices is below the printed bound (CHECKLIST 10.4)",
+       CheckKind::Arithmetic,
+       [](const SuiteContext& ctx) {
+         return per_run(ctx, [](const RunInstance& r, const PaperConstants& c) {
+           return check_corollary_bound(theorem_constants(c, r, delta_upper_crude(r), false), r.description, true);
+         });
+       }},
+      {"corollary (first term with Phi^2)",
+       "Corollary corollary with the first term 8 Delta kappa^3 sqrt(L^2 + Phi^2) that its eta gives", CheckKind::Arithmetic,
+       [](const SuiteContext& ctx) {
+         return per_run(ctx, [](const RunInstance& r, const PaperConstants& c) {
+           return check_corollary_bound(theorem_constants(c, r, delta_upper_crude(r), false), r.description, false);
+         });
+       }},
+      {"remark: linear speedup", "Remark after Corollary corollary: the algebra behind O((nT)^{-2/3}) and O(n^{-1} eps^{-3}) (CHECKLIST 10.5)",
+       CheckKind::Arithmetic,
+       [](const SuiteContext&) {
+         std::vector<CheckResult> all;
+         for (int n : {1, 2, 5, 10, 50}) {
+           std::vector<double> Ts;
+           for (double T : {1.0, 1e2, 1e3, 1e4, 1e6, 1e9, 1e12})
+             if (T >= double(n) * n) Ts.push_back(T);
+           append(all, check_linear_speedup_algebra({n}, Ts));
+         }
+         return all;
+       }},
+  };
+}
 
 }  // namespace mdnpg::proofs_checks

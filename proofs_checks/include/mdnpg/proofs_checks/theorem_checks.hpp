@@ -1,0 +1,92 @@
+// The Theorem (`main result`), the steady-state Remark after it, the Corollary (`corollary`) and
+// the rate claims of the Remark after the Corollary (CHECKLIST §10): every constant computed
+// for a configuration, in the paper's global form and in a path-local form, the step-size bound,
+// the beta interval and the T from which the Corollary applies, and the checks built on them.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "mdnpg/proofs_checks/check_result.hpp"
+#include "mdnpg/proofs_checks/instance.hpp"
+#include "mdnpg/proofs_checks/suite.hpp"
+
+namespace mdnpg::proofs_checks {
+
+/// The constants the Theorem is stated in, for one configuration. `global` uses the paper's
+/// symbols at their sup values (W_omega = sup Var(omega) = +inf for softmax policies, so C_omega,
+/// Phi and the step-size bound follow; nubar^2 <= C_g^2); `path-local` uses the values attained on
+/// the run (W_omega_path, nubar2_path), which are optimistic as bounds but show how far a run is
+/// from the theory.
+struct TheoremConstants {
+  std::string form;  ///< "global" or "path-local"
+  double rho = 0, mu_F = 0, G = 0, M = 0, L = 0, L_g = 0, C_g = 0, W_omega = 0, C_omega2 = 0, Phi2 = 0, kappa_F = 0;
+  double nubar2 = 0;       ///< nubar^2 (Assumption `assumption 3`)
+  double delta = 0;        ///< an upper bound on Delta = V* - V(thetabar^0) (B13)
+  double grad0_norm2 = 0;  ///< ||gradtilde V(theta^0)||^2 = sum_i ||grad V_i(theta^0)||^2
+  int n = 0;
+  // The conditions of the Theorem:
+  double eta_max = 0;     ///< mu_F (1-rho^2)^3 / (kappa_F sqrt(1632000 (L^2 + Phi^2))) (strict bound on eta)
+  double corollary_T_min = 0;  ///< 1632000^{3/2} n^2 / (1-rho^2)^9 (the Corollary holds for T above it)
+  /// The bounds on eta of the lemmas the Theorem's proof invokes: Lemma `lemma ascent`
+  /// eta <= mu_F/(8L); Lemma `tracking` / `error accumulated Y` eta <= mu_F (1-rho^2)/(24 sqrt2 Phi).
+  double eta_max_ascent = 0, eta_max_tracking = 0;
+  /// beta_min(eta) = 1632000 (L^2+Phi^2) kappa_F^2 eta^2 / (n mu_F^2 (1-rho^2)^6); beta < 1/n.
+  double beta_min(double eta) const;
+  double beta_max() const { return 1.0 / n; }
+  /// The eight terms of the Theorem's right-hand side, in the paper's order, and their sum.
+  std::array<double, 8> bound_terms(double eta, double beta, double B, double T) const;
+  double bound(double eta, double beta, double B, double T) const;
+};
+
+/// The constants of a run in the two forms. delta_upper: an upper bound on Delta (B13).
+TheoremConstants theorem_constants(const PaperConstants& c, const RunInstance& r, double delta_upper, bool global);
+
+/// A valid upper bound on Delta = V* - V(thetabar^0): V* <= (1/n) sum_i R_i (1 - gamma_i^H)/(1 - gamma_i)
+/// (rewards bounded by R = max |r|) minus the exact V(thetabar^0).
+double delta_upper_crude(const RunInstance& r);
+
+/// The Corollary's parameter choices for (n, T): eta = mu_F n^{2/3} / (kappa_F sqrt(L^2 + Phi^2) T^{1/3}),
+/// beta = n^{1/3} / T^{2/3}, B = ceil(T^{1/3} / n^{2/3}).
+struct CorollaryChoice {
+  double eta = 0, beta = 0;
+  double B = 1;  ///< an integer, kept as double (T^{1/3} for T ~ 1e12 is fine, T itself is not an int)
+};
+CorollaryChoice corollary_choice(const TheoremConstants& k, double T);
+/// The Corollary's bound as printed (with sqrt(L^2 + Phi) in the first term) and with the
+/// first term that follows from the Theorem at the printed eta (sqrt(L^2 + Phi^2)).
+double corollary_bound_as_printed(const TheoremConstants& k, double T);
+double corollary_bound_consistent(const TheoremConstants& k, double T);
+
+/// [ARITH] An admissible eta exists (eta_max > 0) and, in the path-local form, the Theorem's
+/// step-size bound implies those of the lemmas its proof uses (ascent, tracking / accumulated
+/// error Y). Labels: `main result: conditions (global constants)` for the global form (only the
+/// existence of eta: with W_omega = +inf there is none), `main result: invoked conditions` otherwise.
+std::vector<CheckResult> check_theorem_invoked_conditions(const TheoremConstants& k, const std::string& witness);
+/// `main result` [MC]: E[(1/(n(T+1))) sum_{i,t} ||grad V(theta_i^t)||^2] <= the Theorem's bound,
+/// on an ensemble; NotApplicable (with the reason) for runs outside the Theorem's conditions on
+/// eta and beta with the ensemble's path-local constants. `label` lets the outside-condition
+/// evaluation be reported under its own name.
+std::vector<CheckResult> check_theorem_bound(const Ensemble& e, const std::string& label, bool require_conditions);
+/// `corollary: theorem conditions` [ARITH]: the Corollary's choices satisfy the Theorem's conditions
+/// (eta < eta_max and beta_min(eta) <= beta < 1/n) for T above the Corollary's threshold.
+std::vector<CheckResult> check_corollary_conditions(const TheoremConstants& k, const std::string& witness);
+/// `corollary` [ARITH]: the Theorem's bound at the Corollary's choices is <= the Corollary's bound
+/// as printed, for T from the threshold up; and the same with the consistent first term
+/// (label `corollary (first term with Phi^2)`).
+std::vector<CheckResult> check_corollary_bound(const TheoremConstants& k, const std::string& witness, bool as_printed);
+/// `remark: steady state` [ARITH]: the T-independent part of the Theorem's bound,
+/// 152 beta nubar^2 kappa^2/n + 352 beta^2 nubar^2 kappa^2/(1-rho^2)^2 + 704 beta^3 nubar^2 kappa^2/(1-rho^2)^2,
+/// decreases as n grows (at fixed beta < 1/n_max) for a graph family; rho_of_n gives the family.
+std::vector<CheckResult> check_steady_state_decreases_in_n(const std::string& family, double (*rho_of_n)(int), int n_max,
+                                                           double nubar2, double kappa_F);
+/// `remark: linear speedup` [ARITH]: the algebra of the Remark after the Corollary: for T >= n^2,
+/// n^{2/3} T^{-4/3}, n T^{-2} and (nT)^{-1} are all <= (nT)^{-2/3}, over a grid of n and T.
+std::vector<CheckResult> check_linear_speedup_algebra(const std::vector<int>& ns, const std::vector<double>& Ts);
+
+/// rho of the paper's ring W = (I + A)/3 on n agents: 1/3 + (2/3) cos(2 pi / n) (n >= 3), and of the complete graph (0).
+double rho_ring(int n);
+double rho_complete(int n);
+
+}  // namespace mdnpg::proofs_checks
