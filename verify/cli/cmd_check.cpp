@@ -13,6 +13,7 @@
 #include "parse.hpp"
 #include "mdnpg/proofs_checks/checks.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
+#include "mdnpg/proofs_checks/theorem_checks.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "text_util.hpp"
 
@@ -28,6 +29,31 @@ std::string csv_field(const std::string& s) {
 }
 
 json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+/// Every constant of Theorem `main result` / Corollary `corollary` for one run, in one form.
+json constants_json(const TheoremConstants& k, const RunInstance& r) {
+  const double eta = r.options.step_size, beta = r.options.momentum;
+  return {{"form", k.form}, {"rho", k.rho}, {"mu_F", k.mu_F}, {"G", k.G}, {"M", k.M}, {"L", k.L}, {"L_g", k.L_g},
+          {"C_g", k.C_g}, {"W_omega", number(k.W_omega)}, {"C_omega", number(std::sqrt(k.C_omega2))},
+          {"Phi", number(std::sqrt(k.Phi2))}, {"kappa_F", k.kappa_F}, {"nubar2", k.nubar2},
+          {"delta_upper", k.delta}, {"n", k.n}, {"eta", eta}, {"beta", beta}, {"eta_max", k.eta_max},
+          {"eta_max_ascent", k.eta_max_ascent}, {"eta_max_tracking", number(k.eta_max_tracking)},
+          {"beta_interval_at_eta", {number(k.beta_min(eta)), k.beta_max()}},
+          {"corollary_T_min", number(k.corollary_T_min)},
+          {"eta_inside", eta < k.eta_max}, {"beta_inside", k.beta_min(eta) <= beta && beta < k.beta_max()}};
+}
+
+void print_constants(std::ostream& os, const json& c) {
+  os << "  " << std::setw(11) << c["form"].get<std::string>() << ":";
+  for (const char* key : {"L", "L_g", "C_g", "W_omega", "C_omega", "Phi", "kappa_F", "nubar2", "delta_upper", "eta_max",
+                          "corollary_T_min"}) {
+    os << " " << key << "=";
+    if (c[key].is_null()) os << "inf";
+    else os << c[key].get<double>();
+  }
+  os << "; run eta=" << c["eta"].get<double>() << (c["eta_inside"].get<bool>() ? " inside" : " outside")
+     << ", beta=" << c["beta"].get<double>() << (c["beta_inside"].get<bool>() ? " inside" : " outside") << "\n";
+}
 }  // namespace
 
 Command make_check_command() {
@@ -37,15 +63,17 @@ Command make_check_command() {
   c.run = [](const std::vector<std::string>& args, std::ostream& out, std::ostream& err) -> int {
     std::string suite = "default", only, json_file, csv_file;
     std::uint64_t seed = 0;
-    bool list = false;
+    bool list = false, constants = false;
     CLI::App app{"mdnpg check: the paper's statements on real MDNPG runs (exact quantities, no sampling in the checks)"};
     app.add_option("--suite", suite, "quick, default or full (run lengths and ensemble sizes)")
         ->check(CLI::IsMember({"quick", "default", "full"}));
     app.add_option("--only", only, "check only this LaTeX label (see --list)");
     app.add_option("--json", json_file, "write every statement's summary and worst witness as JSON");
     app.add_option("--csv", csv_file, "write one row per statement as CSV");
-    app.add_option("--seed", seed, "root seed of the runs");
+    add_seed_option(app, seed, "root seed of the runs");
     app.add_flag("--list", list, "list the statements (label, kind, where in the paper)");
+    app.add_flag("--constants", constants,
+                 "also print every constant of the Theorem and Corollary per run (global and path-local form)");
     if (!parse_or_help(app, args, out)) return kExitOk;
     if (list) {
       for (const auto& s : statements()) out << s.label << "\t" << to_string(s.kind) << "\t" << s.reference << "\n";
@@ -70,14 +98,14 @@ Command make_check_command() {
       } catch (const std::exception& e) {
         ++errors;
         err << "mdnpg check: statement '" << s.label << "' could not be computed: " << e.what() << "\n";
-        text << std::setw(30) << s.label << "error (see stderr)\n";
+        text << std::setw(40) << s.label << " error (see stderr)\n";
         j["statements"].push_back({{"label", s.label}, {"verdict", "error"}, {"error", e.what()}});
         continue;
       }
       if (sum.evaluated == 0) sum.label = s.label;
       const std::string verdict = sum.evaluated == 0 ? "not applicable" : to_string(sum.verdict);
       ++by_verdict[verdict];
-      text << std::setw(30) << s.label << std::setw(16) << verdict << " worst ratio " << std::setw(12) << sum.worst_ratio;
+      text << std::setw(40) << s.label << ' ' << std::setw(15) << verdict << " worst ratio " << std::setw(12) << sum.worst_ratio;
       if (sum.kind == CheckKind::MonteCarloInequality)
         text << " CI(rhs-lhs) [" << sum.worst.ci_low << ", " << sum.worst.ci_high << "], R=" << sum.worst.samples;
       text << " (" << sum.evaluated << " evaluations, " << sum.violations << " violations)\n";
@@ -87,12 +115,26 @@ Command make_check_command() {
                                  {"worst", {{"lhs", number(sum.worst.lhs)}, {"rhs", number(sum.worst.rhs)},
                                             {"slack", number(sum.worst.slack)}, {"tolerance", number(sum.worst.tolerance)},
                                             {"ci_low", number(sum.worst.ci_low)}, {"ci_high", number(sum.worst.ci_high)},
-                                            {"samples", sum.worst.samples}, {"witness", sum.worst.witness}}}});
+                                            {"samples", sum.worst.samples}, {"witness", sum.worst.witness}}},
+                                 {"rerun", "mdnpg check --suite " + suite + " --seed " + std::to_string(seed) + " --only '" +
+                                               s.label + "'"}});
       csv << csv_field(s.label) << ',' << csv_field(to_string(s.kind)) << ',' << csv_field(verdict) << ',' << sum.evaluated
           << ',' << sum.violations << ',' << std::setprecision(17) << sum.worst_ratio << ',' << sum.worst.lhs << ','
           << sum.worst.rhs << ',' << sum.worst.slack << ',' << sum.worst.tolerance << ',' << sum.worst.ci_low << ','
           << sum.worst.ci_high << ',' << sum.worst.samples << ',' << csv_field(s.reference) << ','
           << csv_field(sum.worst.witness) << "\n";
+    }
+    j["constants"] = json::array();
+    for (const auto& r : ctx.runs) {
+      const auto pc = paper_constants(r);
+      json per_run = {{"run", r.description}, {"forms", json::array()}};
+      if (constants) text << "constants of " << printable(r.description) << "\n";
+      for (bool global : {true, false}) {
+        const auto jc = constants_json(theorem_constants(pc, r, delta_upper_crude(r), global), r);
+        if (constants) print_constants(text, jc);
+        per_run["forms"].push_back(jc);
+      }
+      j["constants"].push_back(per_run);
     }
     text << "summary: " << count << " statements on " << ctx.runs.size() << " runs and " << ctx.ensembles.size()
          << " ensembles:";

@@ -243,7 +243,7 @@ Command make_exact_command() {
     app.add_option("--baseline", o.baseline, "constant baseline b of eq. grad2 (default 0)");
     app.add_option("--horizon", o.horizon, "override the model's horizon H (required with --cassandra)");
     app.add_option("--gamma", o.gamma, "override the model's discount gamma in [0, 1]");
-    app.add_option("--seed", o.seed, "seed of the random built-in models (garnet, coop-nav landmarks)");
+    add_seed_option(app, o.seed, "seed of the random built-in models (garnet, coop-nav landmarks)");
     app.add_option("--states", o.garnet_states, "garnet: number of states");
     app.add_option("--actions", o.garnet_actions, "garnet: number of actions");
     app.add_option("--branching", o.garnet_branching, "garnet: next states per (s, a)");

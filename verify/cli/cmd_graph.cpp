@@ -246,7 +246,7 @@ Command make_graph_command() {
     app.add_option("--left", o.left, "bipartite: size of the first part (default ceil(n/2))");
     app.add_option("-p,--edge-probability", o.edge_probability, "erdos-renyi edge probability (default 2 ln n / n)");
     app.add_option("--radius", o.radius, "random-geometric radius (default sqrt(2 ln n / (pi n)))");
-    app.add_option("--seed", o.seed, "root seed: random graphs, Lanczos start vector, contraction start (default 0)");
+    add_seed_option(app, o.seed, "root seed: random graphs, Lanczos start vector, contraction start (default 0)");
     app.add_flag("--connected", o.connected, "random graphs: resample until connected");
     app.add_option("--max-attempts", o.max_attempts, "random graphs: samples allowed with --connected (default 100)");
     app.add_option("--engine", o.engine, "dense (exact, Eigen), sparse (matrix-free Lanczos, Spectra) or auto "

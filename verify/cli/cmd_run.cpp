@@ -158,7 +158,7 @@ Command make_run_command() {
     app.add_option("--ppo-epochs", o.ppo_epochs, "ppo: epochs per iteration (default 10)");
     app.add_option("--ppo-trajectories", o.ppo_trajectories, "ppo: trajectories per iteration (default 8)");
     app.add_option("--ppo-clip", o.ppo_clip, "ppo: clip eps (default 0.2)");
-    app.add_option("--seed", o.seed, "root seed (agent i uses its own derived stream)");
+    add_seed_option(app, o.seed, "root seed (agent i uses its own derived stream)");
     app.add_option("--csv", o.csv, "write the per-iteration records as CSV");
     app.add_option("--json", o.json_file, "write configuration and records as JSON");
     app.add_option("--trace", o.trace, "write a binary trace as the run goes (mdnpg trace FILE exports it)");
