@@ -1,7 +1,161 @@
+// The path group: Lemma `lemma tracking` (eq Y1, eq Y2, fact 1, diff theta, eq Y3, Error Y),
+// Lemma 6 of Xin (lemma6a, lemma6b), Lemmas `accumulated Error Y` and `accumulatedErrorX`, and
+// Lemma 8 of Jiang (eq v1, eq v2) with its conditional recursion. Pathwise and conditional
+// statements run on every built-in run; Monte Carlo statements on ctx.ensembles. Statements with
+// step-size conditions the suite's eta = 0.05 violates are NotApplicable there, evaluated anyway
+// under `<label>: outside condition`, and checked as stated on ensembles built here (from
+// ctx.seed) at a step size inside the condition.
+#include <map>
+#include <mutex>
+
+#include "mdnpg/proofs_checks/path_checks.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
+#include "mdnpg/tabular/random.hpp"
 
 namespace mdnpg::proofs_checks {
+namespace {
+using RunCheck = std::function<std::vector<CheckResult>(const RunInstance&, const PaperConstants&)>;
+using EnsCheck = std::function<std::vector<CheckResult>(const Ensemble&, const PaperConstants&)>;
 
-std::vector<Statement> path_statements() { return {}; }
+void append(std::vector<CheckResult>& all, std::vector<CheckResult> res) { all.insert(all.end(), res.begin(), res.end()); }
+
+Statement on_runs(std::string label, std::string reference, CheckKind kind, RunCheck f) {
+  return {std::move(label), std::move(reference), kind, [f](const SuiteContext& ctx) {
+            std::vector<CheckResult> all;
+            for (const auto& r : ctx.runs) append(all, f(r, paper_constants(r)));
+            return all;
+          }};
+}
+Statement on_ensembles(std::string label, std::string reference, CheckKind kind, EnsCheck f) {
+  return {std::move(label), std::move(reference), kind, [f](const SuiteContext& ctx) {
+            std::vector<CheckResult> all;
+            for (const auto& e : ctx.ensembles) append(all, f(e, ensemble_constants(e)));
+            return all;
+          }};
+}
+
+// Ensembles inside the step-size conditions, built once per (seed, suite, which condition).
+const Ensemble& inside(const SuiteContext& ctx, bool theorem_condition) {
+  static std::mutex mu;
+  static std::map<std::tuple<std::uint64_t, std::string, bool>, Ensemble> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  const auto key = std::make_tuple(ctx.seed, ctx.suite, theorem_condition);
+  auto it = cache.find(key);
+  if (it == cache.end()) {
+    const int R = ctx.suite == "quick" ? 4 : ctx.suite == "full" ? 30 : 10;
+    it = cache.emplace(key, inside_condition_ensemble(derive_seed(ctx.seed, theorem_condition ? 7201 : 7200), R, theorem_condition)).first;
+  }
+  return it->second;
+}
+
+std::vector<CheckResult> only(std::vector<CheckResult> res, const std::string& label) {
+  std::vector<CheckResult> out;
+  for (auto& x : res)
+    if (x.label == label) out.push_back(std::move(x));
+  return out;
+}
+
+// An [MC] lemma with a step-size condition, on the suite's ensembles and on the one built inside
+// the condition; `part` selects the lemma's results or its condition's.
+Statement conditioned_mc(std::string label, std::string reference, CheckKind kind, std::string part, bool theorem_condition,
+                         std::function<std::vector<CheckResult>(const Ensemble&, const PaperConstants&, bool)> f, bool outside) {
+  return {std::move(label), std::move(reference), kind, [=](const SuiteContext& ctx) {
+            std::vector<CheckResult> all;
+            for (const auto& e : ctx.ensembles) append(all, only(f(e, ensemble_constants(e), outside), part));
+            if (!outside) {
+              const auto& e = inside(ctx, theorem_condition);
+              append(all, only(f(e, ensemble_constants(e), false), part));
+            }
+            return all;
+          }};
+}
+
+// Random nonnegative sequences built with equality (the worst case of Lemma 6), from the seed.
+std::vector<Lemma6Sequences> random_equality_sequences(std::uint64_t seed, bool form_b) {
+  Rng rng(derive_seed(seed, form_b ? 7301 : 7300));
+  std::vector<Lemma6Sequences> out;
+  for (int k = 0; k < 20; ++k) {
+    const int N = 2 + static_cast<int>(rng.uniform_int(30));
+    std::vector<double> b(static_cast<std::size_t>(N + 1)), c(static_cast<std::size_t>(N + 1));
+    for (auto& x : b) x = rng.uniform01() < 0.3 ? 0.0 : rng.uniform(0.0, 10.0);
+    for (auto& x : c) x = rng.uniform01() < 0.3 ? 0.0 : rng.uniform(0.0, 10.0);
+    const double q = rng.uniform(0.01, 0.99), d = rng.uniform(0.0, 2.0);
+    auto s = lemma6_equality_sequences(b, c, rng.uniform(0.0, 5.0), rng.uniform(0.0, 5.0), q, d, form_b);
+    s.description += ", random #" + std::to_string(k) + " of seed " + std::to_string(seed);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<Statement> path_statements() {
+  return {
+      on_runs("eq Y2", "proof of Lemma lemma tracking, eq. Y2 (CHECKLIST 7.2), pathwise", CheckKind::PathwiseInequality, check_y2),
+      on_runs("diff theta", "proof of Lemma lemma tracking, eq. diff theta (CHECKLIST 7.4), pathwise", CheckKind::PathwiseInequality,
+              check_diff_theta),
+      on_runs("eq Y1", "Lemma lemma tracking, eq. Y1 (CHECKLIST 7.1), exact at t = 0 by B12", CheckKind::ConditionalInequality, check_y1),
+      on_runs("fact 1", "proof of Lemma lemma tracking, eq. fact 1 = (61) of Jiang et al. (CHECKLIST 7.3), conditional on F_t, exact",
+              CheckKind::ConditionalInequality, check_fact1),
+      on_runs("fact 1: coefficient", "proof of Lemma lemma tracking: coefficient of fact 1 <= 12 Phi^2 for 0 <= beta <= 1",
+              CheckKind::Arithmetic, [](const RunInstance& r, const PaperConstants& c) { return check_fact1_coefficient(c, r.options.momentum); }),
+      on_ensembles("fact 1: unconditional", "eq. fact 1, unconditional form, sums over t (CHECKLIST 7.3 [MC])", CheckKind::MonteCarloInequality,
+                   check_fact1_mc),
+      on_runs("eq Y3", "proof of Lemma lemma tracking, eq. Y3 (CHECKLIST 7.5), conditional on F_t, exact by B12",
+              CheckKind::ConditionalInequality, check_y3),
+      {"Error Y: step-size condition", "Lemma lemma tracking: eta <= mu_F (1-rho^2)/(24 sqrt2 Phi), 0 <= beta <= 1 (suite runs, and the runs built inside it)",
+       CheckKind::Arithmetic,
+       [](const SuiteContext& ctx) {
+         std::vector<CheckResult> all;
+         for (const auto& r : ctx.runs) all.push_back(check_error_y_condition(r, paper_constants(r)));
+         for (const auto& r : inside(ctx, false).runs) all.push_back(check_error_y_condition(r, paper_constants(r)));
+         return all;
+       }},
+      {"Error Y", "Lemma lemma tracking, eq. Error Y (CHECKLIST 7.5), conditional on F_t, exact; NotApplicable outside its step-size condition",
+       CheckKind::ConditionalInequality,
+       [](const SuiteContext& ctx) {
+         std::vector<CheckResult> all;
+         for (const auto& r : ctx.runs) append(all, check_error_y(r, paper_constants(r), false));
+         const auto& e = inside(ctx, false);
+         for (const auto& r : e.runs) append(all, check_error_y(r, paper_constants(r), false));
+         return all;
+       }},
+      on_runs("Error Y: outside condition", "eq. Error Y evaluated outside its step-size condition (informative)", CheckKind::ConditionalInequality,
+              [](const RunInstance& r, const PaperConstants& c) { return check_error_y(r, c, true); }),
+      {"lemma6a", "Lemma lemma6Xin (Lemma 6 of Xin et al.), eq. lemma6a (CHECKLIST 8.1)", CheckKind::PathwiseInequality,
+       [](const SuiteContext& ctx) {
+         std::vector<CheckResult> all;
+         for (const auto& s : random_equality_sequences(ctx.seed, false)) append(all, check_lemma6a(s));
+         for (const auto& r : ctx.runs) append(all, check_lemma6_on_run(r, paper_constants(r), false));
+         return all;
+       }},
+      {"lemma6b", "Lemma lemma6Xin (Lemma 6 of Xin et al.), eq. lemma6b (CHECKLIST 8.1)", CheckKind::PathwiseInequality,
+       [](const SuiteContext& ctx) {
+         std::vector<CheckResult> all;
+         for (const auto& s : random_equality_sequences(ctx.seed, true)) append(all, check_lemma6b(s));
+         for (const auto& r : ctx.runs) append(all, check_lemma6_on_run(r, paper_constants(r), true));
+         return all;
+       }},
+      conditioned_mc("error accumulated Y: step-size condition", "Lemma accumulated Error Y: eta <= mu_F (1-rho^2)/(24 sqrt2 Phi), beta < 1",
+                     CheckKind::Arithmetic, "error accumulated Y: step-size condition", false, check_error_accumulated_y, false),
+      conditioned_mc("error accumulated Y", "Lemma accumulated Error Y, eq. error accumulated Y (CHECKLIST 8.2), Monte Carlo over independent runs",
+                     CheckKind::MonteCarloInequality, "error accumulated Y", false, check_error_accumulated_y, false),
+      conditioned_mc("error accumulated Y: outside condition", "eq. error accumulated Y outside its step-size condition (informative)",
+                     CheckKind::MonteCarloInequality, "error accumulated Y: outside condition", false, check_error_accumulated_y, true),
+      conditioned_mc("accumulatedErrorX: step-size condition", "Lemma accumulatedErrorX: eta < mu_F (1-rho^2)^3/(kappa_F sqrt(1632000 (L^2+Phi^2))), beta < 1",
+                     CheckKind::Arithmetic, "accumulatedErrorX: step-size condition", true, check_accumulated_error_x, false),
+      conditioned_mc("accumulatedErrorX", "Lemma accumulatedErrorX (CHECKLIST 8.3), Monte Carlo over independent runs", CheckKind::MonteCarloInequality,
+                     "accumulatedErrorX", true, check_accumulated_error_x, false),
+      conditioned_mc("accumulatedErrorX: outside condition", "Lemma accumulatedErrorX outside its step-size condition (informative)",
+                     CheckKind::MonteCarloInequality, "accumulatedErrorX: outside condition", true, check_accumulated_error_x, true),
+      on_runs("accumulatedErrorX: pathwise", "proof of Lemma accumulatedErrorX before substituting error accumulated Y (CHECKLIST 8.3 (b))",
+              CheckKind::PathwiseInequality, check_accumulated_error_x_pathwise),
+      on_ensembles("eq v1", "Lemma lemma jiang2021 (Lemma 8 of Jiang et al.), eq. v1 (CHECKLIST 9)", CheckKind::MonteCarloInequality, check_v1),
+      on_ensembles("eq v2", "Lemma lemma jiang2021 (Lemma 8 of Jiang et al.), eq. v2 (CHECKLIST 9)", CheckKind::MonteCarloInequality, check_v2),
+      on_runs("lemma jiang2021: recursion", "the exact conditional recursion behind Lemma 8 of Jiang et al. (CHECKLIST 9 (b))", CheckKind::Identity,
+              [](const RunInstance& r, const PaperConstants&) { return check_v_recursion_identity(r); }),
+      on_runs("lemma jiang2021: recursion bound", "its inequality form (CHECKLIST 9 (b)), conditional on F_t", CheckKind::ConditionalInequality,
+              check_v_recursion_bound),
+  };
+}
 
 }  // namespace mdnpg::proofs_checks
