@@ -91,7 +91,7 @@ std::vector<CheckResult> check_error_accumulated_y(const Ensemble& e, const Pape
     if (!outside_condition) return out;
   }
   auto res = mc_both_choices(
-      e, c, holds ? "error accumulated Y" : "error accumulated Y: outside condition", eq, [](const RunInstance& r) { return sums(r).y_1_T; },
+      e, c, outside_condition ? "error accumulated Y: outside condition" : "error accumulated Y", eq, [](const RunInstance& r) { return sums(r).y_1_T; },
       [&](const RunInstance& r, double nu2) {
         const auto s = sums(r);
         const double eta = r.options.step_size;
@@ -115,7 +115,7 @@ std::vector<CheckResult> check_accumulated_error_x(const Ensemble& e, const Pape
     if (!outside_condition) return out;
   }
   auto res = mc_both_choices(
-      e, c, holds ? "accumulatedErrorX" : "accumulatedErrorX: outside condition", eq, [](const RunInstance& r) { return sums(r).theta_0_T; },
+      e, c, outside_condition ? "accumulatedErrorX: outside condition" : "accumulatedErrorX", eq, [](const RunInstance& r) { return sums(r).theta_0_T; },
       [&](const RunInstance& r, double nu2) {
         const auto s = sums(r);
         const int T = r.options.iterations;

@@ -70,7 +70,7 @@ std::vector<CheckResult> check_error_y(const RunInstance& r, const PaperConstant
     return {not_applicable("Error Y", eq, CheckKind::ConditionalInequality,
                            r.description + ": step-size condition fails (eta = " + fmt(eta) + " > " + fmt(cond.rhs) + ")")};
   if (!(rho2 < 1)) return {not_applicable("Error Y: outside condition", eq, CheckKind::ConditionalInequality, r.description + " (rho = 1)")};
-  const std::string label = holds ? "Error Y" : "Error Y: outside condition";
+  const std::string label = outside_condition ? "Error Y: outside condition" : "Error Y";
   std::vector<CheckResult> out;
   for (std::size_t k = 0; k < r.states.size(); ++k) {
     const auto& st = r.states[k];
