@@ -87,3 +87,24 @@ std::vector<CheckResult> check_fact1_mc(const Ensemble& e, const PaperConstants&
 }
 
 }  // namespace mdnpg::proofs_checks
+
+namespace mdnpg::proofs_checks {
+// The step of (61) of Jiang behind the 4 beta^2 L_g^2 term: ||grad V_i(theta_i^{t+1}) - grad V_i(theta_i^t)||
+// <= L_g ||theta_i^{t+1} - theta_i^t||. Lemma 1 (ii) gives the L_g-Lipschitz property for g(tau; .) at a
+// fixed tau, not for grad V_i = E_{tau ~ p(theta)}[g(tau; theta)], whose distribution moves with theta
+// (Lemma 1 (i) gives L, and the exact split gives L_g + C_g C_omega). Informative [PATH] per agent.
+std::vector<CheckResult> check_fact1_gradient_lipschitz(const RunInstance& r, const PaperConstants& c) {
+  std::vector<CheckResult> out;
+  for (std::size_t k = 0; k + 1 < r.states.size(); ++k) {
+    const auto& st = r.states[k];
+    const auto& nx = r.states[k + 1];
+    for (Eigen::Index i = 0; i < st.theta.cols(); ++i) {
+      const double lhs = (nx.exact.grad_local.col(i) - st.exact.grad_local.col(i)).norm();
+      const double rhs = c.L_g * (nx.theta.col(i) - st.theta.col(i)).norm();
+      out.push_back(check_le("fact 1: gradient step with L_g", "||grad V_i(theta_i^{t+1}) - grad V_i(theta_i^t)|| <= L_g ||theta_i^{t+1} - theta_i^t||", lhs,
+                             rhs, 1e-10 * (lhs + rhs) + 1e-14, path_detail::at(r, st.t) + ", agent " + std::to_string(i)));
+    }
+  }
+  return out;
+}
+}  // namespace mdnpg::proofs_checks

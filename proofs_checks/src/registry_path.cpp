@@ -98,6 +98,8 @@ std::vector<Statement> path_statements() {
               CheckKind::ConditionalInequality, check_fact1),
       on_runs("fact 1: coefficient", "proof of Lemma lemma tracking: coefficient of fact 1 <= 12 Phi^2 for 0 <= beta <= 1",
               CheckKind::Arithmetic, [](const RunInstance& r, const PaperConstants& c) { return check_fact1_coefficient(c, r.options.momentum); }),
+      on_runs("fact 1: gradient step with L_g", "the step of (61) of Jiang behind 4 beta^2 L_g^2 in fact 1 (informative; Lemma 1 (ii) does not give it)",
+              CheckKind::PathwiseInequality, check_fact1_gradient_lipschitz),
       on_ensembles("fact 1: unconditional", "eq. fact 1, unconditional form, sums over t (CHECKLIST 7.3 [MC])", CheckKind::MonteCarloInequality,
                    check_fact1_mc),
       on_runs("eq Y3", "proof of Lemma lemma tracking, eq. Y3 (CHECKLIST 7.5), conditional on F_t, exact by B12",

@@ -167,6 +167,16 @@ TEST(PathChecksTest, Fact1FailsWithAnUnderstatedPhi) {
   EXPECT_GT(violations(check_fact1(r, c)), 0);
 }
 
+TEST(PathChecksTest, Fact1GradientStepWithLgHoldsOnThePathAndFailsWithAnUnderstatedLg) {
+  const auto& r = ring_run();
+  auto c = paper_constants(r);
+  const auto s = summarize(check_fact1_gradient_lipschitz(r, c));
+  EXPECT_EQ(s.evaluated, 12 * 5);
+  EXPECT_EQ(s.violations, 0) << s.worst.witness;
+  c.L_g *= 1e-3;
+  EXPECT_GT(violations(check_fact1_gradient_lipschitz(r, c)), 0);
+}
+
 // ------------------------------------------------------------------ eq Y3, Error Y
 TEST(PathChecksTest, ErrorYIsNotApplicableAtTheSuiteStepSizeAndHoldsInsideItsCondition) {
   const auto& r = ring_run();
@@ -362,3 +372,4 @@ TEST(PathChecksTest, LemmaEightMonteCarloHoldsAndFailsWithUnderstatedConstants) 
 
 }  // namespace
 }  // namespace mdnpg::proofs_checks
+

@@ -45,6 +45,10 @@ std::vector<CheckResult> check_fact1(const RunInstance& r, const PaperConstants&
 /// quadratic in beta, so the max is at an endpoint) and at the run's beta.
 std::vector<CheckResult> check_fact1_coefficient(const PaperConstants& c, double beta);
 
+/// `fact 1: gradient step with L_g` [PATH], informative: the step of (61) of Jiang that bounds
+/// ||grad V_i(theta_i^{t+1}) - grad V_i(theta_i^t)|| by L_g ||theta_i^{t+1} - theta_i^t|| (per agent, t < T).
+std::vector<CheckResult> check_fact1_gradient_lipschitz(const RunInstance& r, const PaperConstants& c);
+
 /// Constants of an ensemble for the [MC] statements: the same for every run (an expectation
 /// bound has fixed constants): W_omega, nubar^2 path maxima over all runs of the ensemble.
 PaperConstants ensemble_constants(const Ensemble& e);
