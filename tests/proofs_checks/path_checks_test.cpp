@@ -289,6 +289,29 @@ TEST(PathChecksTest, AccumulatedErrorsOutsideAndInsideTheirConditions) {
   EXPECT_EQ(yb.back().verdict, Verdict::Fails) << yb.back().witness << " lhs " << yb.back().lhs << " rhs " << yb.back().rhs << " ci " << yb.back().ci_low << " " << yb.back().ci_high << " " << yb.back().label;
 }
 
+TEST(PathChecksTest, A1ByHand) {
+  // n = 2, rho = 1/2, nubar^2 = 1, T = 3, beta = 1/2, B = 2, ||gradtilde V(theta^0)||^2 = 4:
+  // 4/3 + 256/3 + 256/9 + 256/3 + 16/3 = 1852/9 (a handful of roundings: 1e-14 relative).
+  PaperConstants c;
+  c.n = 2;
+  c.rho = 0.5;
+  EXPECT_NEAR(accumulated_A1(c, 1.0, 3, 0.5, 2, 4.0), 1852.0 / 9, 1e-14 * 206);
+  // The conditions by hand: eta bound of Error Y with mu_F = 0.1, rho = 1/2, Phi = 10.
+  c.mu_F = 0.1;
+  c.Phi2 = 100;
+  RunInstance r;
+  r.options.step_size = 0.1 * 0.75 / (24 * std::sqrt(2.0) * 10);
+  r.options.momentum = 0.5;
+  EXPECT_EQ(check_error_y_condition(r, c).verdict, Verdict::Holds);
+  r.options.step_size = std::nextafter(r.options.step_size, 1.0);
+  EXPECT_EQ(check_error_y_condition(r, c).verdict, Verdict::Fails);
+  c.L = 0;
+  c.kappa_F = 1;
+  const double bx = 0.1 * std::pow(0.75, 3) / std::sqrt(1632000 * 100.0);
+  EXPECT_EQ(check_accumulated_x_condition(0.999 * bx, c, "x").verdict, Verdict::Holds);
+  EXPECT_EQ(check_accumulated_x_condition(bx * 1.001, c, "x").verdict, Verdict::Fails);
+}
+
 TEST(PathChecksTest, AccumulatedErrorXPathwiseFailsWithAnOverstatedMuF) {
   const auto& r = ring_run();
   auto c = paper_constants(r);
