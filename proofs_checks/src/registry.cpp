@@ -17,6 +17,23 @@ const std::vector<Statement>& statements() {
   return all;
 }
 
+StatementRole role_of(const Statement& s) {
+  const auto& l = s.label;
+  if (l.find("outside") != std::string::npos) return StatementRole::Informative;
+  const std::string suffix = "condition";
+  if (l.size() >= suffix.size() && l.compare(l.size() - suffix.size(), suffix.size(), suffix) == 0) return StatementRole::Condition;
+  return StatementRole::Claim;
+}
+
+const char* to_string(StatementRole r) {
+  switch (r) {
+    case StatementRole::Claim: return "claim";
+    case StatementRole::Condition: return "condition";
+    case StatementRole::Informative: return "informative";
+  }
+  return "?";
+}
+
 const Statement* find_statement(const std::string& label) {
   const auto& s = statements();
   const auto it = std::find_if(s.begin(), s.end(), [&](const Statement& x) { return x.label == label; });

@@ -19,12 +19,17 @@ with tempfile.TemporaryDirectory() as d:
     j1, c1, j2 = (os.path.join(d, f) for f in ("a.json", "a.csv", "b.json"))
     rc, out, err = run("check", "--suite", "quick", "--json", j1, "--csv", c1)
     check("quick suite exit 0 (failing statements are findings)", rc == 0, err[-500:])
-    lines = [x for x in out.splitlines() if not x.startswith("summary")]
-    check("one line per statement", len(lines) == len(labels), f"{len(lines)} lines vs {len(labels)} labels")
-    check("summary line", out.splitlines()[-1].startswith("summary: "), out[-300:])
+    all_lines = out.splitlines()
+    at = next((k for k, x in enumerate(all_lines) if x.startswith("summary: ")), None)
+    lines = all_lines[:at] if at is not None else all_lines
+    check("one line per statement, then the summary", at is not None and len(lines) == len(labels),
+          f"{len(lines)} lines vs {len(labels)} labels")
+    check("summary counts claims separately", "claims of the paper" in out and "could not be computed" in out, out[-500:])
+    roles = {"claim", "condition", "informative"}
     doc = json.load(open(j1))
     rows = list(csv.DictReader(open(c1)))
     check("JSON has every statement", [s["label"] for s in doc["statements"]] == labels)
+    check("every statement has a role", all(s["role"] in roles for s in doc["statements"]))
     check("CSV has every statement", [r["label"] for r in rows] == labels)
     verdicts = {"holds", "tight", "vacuous", "fails", "not applicable"}
     check("every verdict computed", all(s["verdict"] in verdicts for s in doc["statements"]),
@@ -37,7 +42,7 @@ with tempfile.TemporaryDirectory() as d:
     rc, _, err = run("check", "--suite", "quick", "--json", j2)
     check("reproducible: identical JSON for the same seed", rc == 0 and open(j1).read() == open(j2).read(), err)
     rc, out, err = run("check", "--suite", "quick", "--only", "key eq")
-    check("--only runs one statement", rc == 0 and out.splitlines()[0].startswith("key eq") and len(out.splitlines()) == 2, out)
+    check("--only runs one statement", rc == 0 and out.splitlines()[0].startswith("key eq") and out.splitlines()[1].startswith("summary: "), out)
 
     bad = os.path.join(d, "bad.json")
     for args, what in [(["--suite", "huge"], "--suite"), (["--only", "no such\x1b[2J label"], "--only"),

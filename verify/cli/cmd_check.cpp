@@ -76,7 +76,8 @@ Command make_check_command() {
                  "also print every constant of the Theorem and Corollary per run (global and path-local form)");
     if (!parse_or_help(app, args, out)) return kExitOk;
     if (list) {
-      for (const auto& s : statements()) out << s.label << "\t" << to_string(s.kind) << "\t" << s.reference << "\n";
+      for (const auto& s : statements())
+        out << s.label << "\t" << to_string(s.kind) << "\t" << to_string(role_of(s)) << "\t" << s.reference << "\n";
       return kExitOk;
     }
     if (!only.empty() && find_statement(only) == nullptr)
@@ -84,10 +85,10 @@ Command make_check_command() {
     const auto ctx = make_suite(suite, seed);
     json j = {{"suite", suite}, {"seed", seed}, {"statements", json::array()}};
     std::ostringstream text, csv;
-    csv << "label,kind,verdict,evaluated,violations,worst_ratio,worst_lhs,worst_rhs,slack,tolerance,ci_low,ci_high,samples,"
+    csv << "label,role,kind,verdict,evaluated,violations,worst_ratio,worst_lhs,worst_rhs,slack,tolerance,ci_low,ci_high,samples,"
            "reference,witness\n";
     int count = 0, errors = 0;
-    std::map<std::string, int> by_verdict;
+    std::map<std::string, std::map<std::string, int>> by_role;  // role -> verdict -> count
     text << std::left;
     for (const auto& s : statements()) {
       if (!only.empty() && s.label != only) continue;
@@ -104,12 +105,12 @@ Command make_check_command() {
       }
       if (sum.evaluated == 0) sum.label = s.label;
       const std::string verdict = sum.evaluated == 0 ? "not applicable" : to_string(sum.verdict);
-      ++by_verdict[verdict];
+      ++by_role[to_string(role_of(s))][verdict];
       text << std::setw(40) << s.label << ' ' << std::setw(15) << verdict << " worst ratio " << std::setw(12) << sum.worst_ratio;
       if (sum.kind == CheckKind::MonteCarloInequality)
         text << " CI(rhs-lhs) [" << sum.worst.ci_low << ", " << sum.worst.ci_high << "], R=" << sum.worst.samples;
       text << " (" << sum.evaluated << " evaluations, " << sum.violations << " violations)\n";
-      j["statements"].push_back({{"label", s.label}, {"reference", s.reference}, {"equation", sum.equation},
+      j["statements"].push_back({{"label", s.label}, {"role", to_string(role_of(s))}, {"reference", s.reference}, {"equation", sum.equation},
                                  {"kind", to_string(s.kind)}, {"verdict", verdict}, {"evaluated", sum.evaluated},
                                  {"violations", sum.violations}, {"worst_ratio", number(sum.worst_ratio)},
                                  {"worst", {{"lhs", number(sum.worst.lhs)}, {"rhs", number(sum.worst.rhs)},
@@ -118,7 +119,7 @@ Command make_check_command() {
                                             {"samples", sum.worst.samples}, {"witness", sum.worst.witness}}},
                                  {"rerun", "mdnpg check --suite " + suite + " --seed " + std::to_string(seed) + " --only '" +
                                                s.label + "'"}});
-      csv << csv_field(s.label) << ',' << csv_field(to_string(s.kind)) << ',' << csv_field(verdict) << ',' << sum.evaluated
+      csv << csv_field(s.label) << ',' << csv_field(to_string(role_of(s))) << ',' << csv_field(to_string(s.kind)) << ',' << csv_field(verdict) << ',' << sum.evaluated
           << ',' << sum.violations << ',' << std::setprecision(17) << sum.worst_ratio << ',' << sum.worst.lhs << ','
           << sum.worst.rhs << ',' << sum.worst.slack << ',' << sum.worst.tolerance << ',' << sum.worst.ci_low << ','
           << sum.worst.ci_high << ',' << sum.worst.samples << ',' << csv_field(s.reference) << ','
@@ -137,10 +138,18 @@ Command make_check_command() {
       j["constants"].push_back(per_run);
     }
     text << "summary: " << count << " statements on " << ctx.runs.size() << " runs and " << ctx.ensembles.size()
-         << " ensembles:";
-    for (const auto& [v, k] : by_verdict) text << " " << k << " " << v << ";";
-    text << " " << errors << " could not be computed (a failing statement is a finding of the paper, not a toolkit error)\n";
-    j["summary"] = {{"statements", count}, {"errors", errors}, {"by_verdict", by_verdict}};
+         << " ensembles.";
+    const std::pair<const char*, const char*> roles[] = {
+        {"claim", "claims of the paper (a failure is a finding about the paper)"},
+        {"condition", "conditions of results on the suite's parameters (a failure: the run is outside the result)"},
+        {"informative", "bounds evaluated outside their conditions (not claimed by the paper)"}};
+    for (const auto& [role, meaning] : roles) {
+      if (!by_role.count(role)) continue;
+      text << "\n  " << meaning << ":";
+      for (const auto& [v, k] : by_role[role]) text << " " << k << " " << v << ";";
+    }
+    text << "\n  " << errors << " could not be computed\n";
+    j["summary"] = {{"statements", count}, {"errors", errors}, {"by_role", by_role}};
     if (!json_file.empty()) write_file_atomically(json_file, j.dump(1) + "\n");
     if (!csv_file.empty()) write_file_atomically(csv_file, csv.str());
     out << text.str();

@@ -49,6 +49,16 @@ struct Statement {
   std::function<std::vector<CheckResult>(const SuiteContext&)> run;
 };
 
+/// What a statement's verdict means (from its label, by the registry's naming convention):
+/// Claim: a statement of the paper (a failure is a finding about the paper); Condition: a
+/// lemma's or theorem's condition on eta / beta evaluated for the suite's runs (label ends in
+/// "condition" without "outside"; a failure says the run is outside the result, not that the
+/// paper is wrong); Informative: a result's inequality evaluated outside its condition (label
+/// contains "outside"), which the paper does not claim.
+enum class StatementRole { Claim, Condition, Informative };
+StatementRole role_of(const Statement& s);
+const char* to_string(StatementRole r);
+
 /// Every statement, in the paper's order of appearance (the groups below, concatenated).
 const std::vector<Statement>& statements();
 /// The statement with this label, or nullptr.
