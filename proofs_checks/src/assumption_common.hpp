@@ -1,0 +1,58 @@
+// Internal helpers of the assumption group (not installed): iterate lists, policies, formatting.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "mdnpg/proofs_checks/check_result.hpp"
+#include "mdnpg/proofs_checks/instance.hpp"
+#include "mdnpg/tabular/error.hpp"
+#include "mdnpg/tabular/policy.hpp"
+
+namespace mdnpg::proofs_checks::assume_detail {
+
+inline std::vector<double> column(const Eigen::MatrixXd& X, Eigen::Index i) {
+  return std::vector<double>(X.col(i).data(), X.col(i).data() + X.rows());
+}
+inline tabular::SoftmaxPolicy<double> policy(const RunInstance& r, const std::vector<double>& theta) {
+  return tabular::SoftmaxPolicy<double>(r.models.parametrization, theta);
+}
+/// theta^t for t = 0..T+1 (the last is theta_final), each d x n.
+inline std::vector<const Eigen::MatrixXd*> iterates(const RunInstance& r) {
+  std::vector<const Eigen::MatrixXd*> out;
+  for (const auto& st : r.states) out.push_back(&st.theta);
+  if (r.theta_final.size() > 0) out.push_back(&r.theta_final);
+  return out;
+}
+inline double norm(const std::vector<double>& x) {
+  double s = 0;
+  for (double v : x) s += v * v;
+  return std::sqrt(s);
+}
+inline double dist(const std::vector<double>& x, const std::vector<double>& y) {
+  double s = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) s += (x[k] - y[k]) * (x[k] - y[k]);
+  return std::sqrt(s);
+}
+inline std::string fmt(double x) { return format_value(x); }
+inline CheckResult not_applicable(std::string label, std::string equation, CheckKind kind, std::string witness) {
+  CheckResult na;
+  na.label = std::move(label);
+  na.equation = std::move(equation);
+  na.kind = kind;
+  na.verdict = Verdict::NotApplicable;
+  na.lhs = na.rhs = NAN;
+  na.witness = std::move(witness);
+  return na;
+}
+/// Keeps the result with the largest ratio (for aggregation over many evaluations of one t).
+inline void keep_worst(CheckResult& worst, bool& have, CheckResult cand) {
+  const bool cand_fail = cand.verdict == Verdict::Fails, worst_fail = have && worst.verdict == Verdict::Fails;
+  if (!have || (cand_fail && !worst_fail) || (cand_fail == worst_fail && cand.ratio > worst.ratio)) {
+    worst = std::move(cand);
+    have = true;
+  }
+}
+
+}  // namespace mdnpg::proofs_checks::assume_detail
