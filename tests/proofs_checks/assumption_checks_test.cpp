@@ -1,0 +1,365 @@
+// The assumption group (Assumptions 2.1-2.6, Lemma 1 (i), (ii), Lemma 2) on fixed instances: what
+// each check shows (holds, or the finding where the paper is wrong, asserted explicitly), and a
+// negative control per statement (a broken premise or a wrong constant must make the check fail).
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "mdnpg/proofs_checks/assumption_checks.hpp"
+#include "mdnpg/proofs_checks/checks.hpp"
+#include "mdnpg/proofs_checks/suite.hpp"
+#include "mdnpg/tabular/enumeration.hpp"
+#include "mdnpg/tabular/exact.hpp"
+#include "support/graphs.hpp"
+#include "support/models.hpp"
+
+namespace mdnpg::proofs_checks {
+namespace {
+
+core::AgentModels tiny(int n) {
+  core::AgentModels m;
+  for (int i = 0; i < n; ++i)
+    m.mdps.push_back(test::random_tiny_mdp(300 + static_cast<std::uint64_t>(i), {.S = 3, .A = 2, .H = 4, .gamma = 0.9}));
+  m.parametrization = tabular::SoftmaxParametrization::tabular(3, 2);
+  return m;
+}
+
+/// One paper-conforming tiny run (ring of 5, damped Fisher eps = 0.1), built once.
+const RunInstance& run() {
+  static const RunInstance r = [] {
+    core::MdnpgOptions o;
+    o.iterations = 12;
+    o.step_size = 0.05;
+    o.seed = 8;
+    o.preconditioner.damping = 0.1;
+    return make_run_instance(tiny(5), test::ring_W(5), o, test::random_theta(3, 6), "tiny ring");
+  }();
+  return r;
+}
+
+ProbeOptions probes() {
+  ProbeOptions p;
+  p.seed = 11;
+  return p;
+}
+
+/// The results whose equation contains `part`.
+std::vector<CheckResult> only(const std::vector<CheckResult>& all, const std::string& part) {
+  std::vector<CheckResult> out;
+  for (const auto& r : all)
+    if (r.equation.find(part) != std::string::npos) out.push_back(r);
+  return out;
+}
+CheckSummary sum(const std::vector<CheckResult>& all, const std::string& part) {
+  const auto s = summarize(only(all, part));
+  std::cout << "[" << s.label << " | " << part << "] n=" << s.evaluated << " violations=" << s.violations
+            << " worst ratio=" << s.worst_ratio << " verdict=" << to_string(s.verdict) << "\n";
+  return s;
+}
+
+// ---------------------------------------------------------------- assumption 6
+TEST(AssumptionChecks, Assumption6HoldsOnTheRingAndRhoBelowOne) {
+  const auto res = check_assumption_6(test::ring_W(5), "ring 5");
+  ASSERT_EQ(res.size(), 5u);
+  for (const auto& r : res) EXPECT_EQ(r.verdict == Verdict::Fails, false) << r.equation << " " << r.witness;
+  EXPECT_NEAR(res[4].lhs, 1.0 / 3 + 2.0 / 3 * std::cos(2 * M_PI / 5), 1e-14);
+}
+
+TEST(AssumptionChecks, Assumption6DoublyStochasticDoesNotImplyRhoBelowOne) {
+  // Finding: W = I, a permutation and a zero-diagonal bipartite W are doubly stochastic and
+  // nonnegative, yet rho = 1: the derived claim `def rho` fails.
+  Eigen::MatrixXd perm = Eigen::MatrixXd::Zero(4, 4), bip(4, 4);
+  for (int i = 0; i < 4; ++i) perm(i, (i + 1) % 4) = 1;
+  bip << 0, 0, .5, .5, 0, 0, .5, .5, .5, .5, 0, 0, .5, .5, 0, 0;
+  Eigen::MatrixXd cycle_adj = perm + perm.transpose();
+  for (const auto& [W, adj, name] : std::vector<std::tuple<Eigen::MatrixXd, Eigen::MatrixXd, std::string>>{
+           {Eigen::MatrixXd::Identity(4, 4), Eigen::MatrixXd::Zero(4, 4), "I"},
+           {perm, cycle_adj, "cyclic permutation"},
+           {bip, (bip.array() > 0).cast<double>().matrix(), "K_{2,2} zero diagonal"}}) {
+    const auto res = check_assumption_6(W, name, &adj);
+    for (std::size_t k = 0; k < 4; ++k) EXPECT_NE(res[k].verdict, Verdict::Fails) << name << ": " << res[k].equation;
+    EXPECT_EQ(res[4].verdict, Verdict::Fails) << name;
+    EXPECT_NEAR(res[4].lhs, 1.0, 1e-14) << name;
+  }
+}
+
+TEST(AssumptionChecks, Assumption6NegativeControls) {
+  // Row-stochastic only: the column sums fail and the rho claim is not applicable.
+  Eigen::MatrixXd row(3, 3);
+  row << .5, .5, 0, .5, .5, 0, 0, .5, .5;
+  auto res = check_assumption_6(row, "row-stochastic only");
+  EXPECT_NE(res[0].verdict, Verdict::Fails);
+  EXPECT_EQ(res[1].verdict, Verdict::Fails);
+  EXPECT_EQ(res[3].verdict, Verdict::Fails);  // (2,1) > 0 but (1,2) = 0: not an undirected support
+  EXPECT_EQ(res[4].verdict, Verdict::NotApplicable);
+  // A negative entry (still doubly stochastic).
+  Eigen::MatrixXd neg(2, 2);
+  neg << 1.25, -0.25, -0.25, 1.25;
+  res = check_assumption_6(neg, "negative entry");
+  EXPECT_EQ(res[2].verdict, Verdict::Fails);
+  // A weight off the graph's edges: the ring's W against a path adjacency missing edge (0, 4).
+  Eigen::MatrixXd adj = Eigen::MatrixXd::Zero(5, 5);
+  for (int i = 0; i + 1 < 5; ++i) adj(i, i + 1) = adj(i + 1, i) = 1;
+  res = check_assumption_6(test::ring_W(5), "ring vs path", &adj);
+  EXPECT_EQ(res[3].verdict, Verdict::Fails);
+}
+
+// ---------------------------------------------------------------- assumption 0
+TEST(AssumptionChecks, Assumption0BoundedValueAndBracket) {
+  const auto& r = run();
+  const auto c = paper_constants(r);
+  const auto res = check_assumption_0(r, c);
+  EXPECT_EQ(sum(res, "|V(theta)|").violations, 0);
+  EXPECT_EQ(sum(res, "bracket").violations, 0);
+  EXPECT_EQ(sum(res, "V*_upper").violations, 0);
+  const auto b = delta_bracket(r);
+  EXPECT_LE(b.v_star_lower, b.v_star_upper);
+  EXPECT_NEAR(b.delta_upper - b.delta_lower, b.v_star_upper - b.v_star_lower, 1e-14);
+  EXPECT_NEAR(b.value_at_mean0, r.records[0].value_at_mean, 1e-12);
+  EXPECT_EQ(b.lower_source, "best deterministic stationary policy");  // 2^3 policies beat a 12-step run
+  std::cout << "V* in [" << b.v_star_lower << ", " << b.v_star_upper << "], Delta in [" << b.delta_lower << ", "
+            << b.delta_upper << "]\n";
+}
+
+TEST(AssumptionChecks, Assumption0DynamicProgrammes) {
+  // H = 1: the non-stationary optimum is max_a rbar(s, a) averaged under rho0, which a
+  // deterministic stationary policy attains: both routes agree. For H > 1 the DP dominates every
+  // deterministic and every softmax policy.
+  const auto m1 = test::random_tiny_mdp(41, {.S = 3, .A = 3, .H = 1, .gamma = 0.9});
+  double direct = 0;
+  for (int s = 0; s < 3; ++s) {
+    double best = -INFINITY;
+    for (int a = 0; a < 3; ++a) best = std::max(best, m1.expected_reward(s, a));
+    direct += m1.initial_distribution()[static_cast<std::size_t>(s)] * best;
+  }
+  EXPECT_NEAR(nonstationary_optimum(m1), direct, 1e-15);
+  EXPECT_NEAR(best_deterministic_stationary({m1}), direct, 1e-15);
+  const auto m = test::random_tiny_mdp(42, {.S = 3, .A = 2, .H = 5, .gamma = 0.8});
+  EXPECT_GE(nonstationary_optimum(m) + 1e-14, best_deterministic_stationary({m}));
+  const auto par = tabular::SoftmaxParametrization::tabular(3, 2);
+  for (std::uint64_t k = 0; k < 5; ++k)
+    EXPECT_LE(global_value({m}, *par, test::random_theta(k, 6, 5.0)), nonstationary_optimum(m) + 1e-14);
+  EXPECT_TRUE(std::isnan(best_deterministic_stationary({m}, 4)));  // 2^3 > 4 policies: refused
+}
+
+TEST(AssumptionChecks, Assumption0NegativeControls) {
+  const auto& r = run();
+  auto c = paper_constants(r);
+  c.R *= 0.01;  // a wrong reward range: the bound R(1-gamma^H)/(1-gamma) is exceeded
+  EXPECT_GT(summarize(check_assumption_0(r, c)).violations, 0);
+  auto b = delta_bracket(r);
+  std::swap(b.v_star_lower, b.v_star_upper);  // a bracket upside down
+  const auto res = check_v_star_bracket(b, 1e9, "swapped");
+  EXPECT_EQ(res[0].verdict, Verdict::Fails);
+}
+
+// ---------------------------------------------------------------- assumption 1
+TEST(AssumptionChecks, Assumption1ScoresAndHessians) {
+  const auto& r = run();
+  const auto c = paper_constants(r);
+  const auto res = check_assumption_1(r, c, probes());
+  const auto s = sum(res, "grad log pi");
+  const auto h = sum(res, "Hess log pi");
+  EXPECT_EQ(s.violations + h.violations, 0);
+  // Path only (first 14 pairs: t = 0..13): below the sup; probes with |theta| up to 100 approach G.
+  double path_max = 0;
+  for (std::size_t k = 0; k < 2 * r.states.size() + 2; k += 2) path_max = std::max(path_max, res[k].ratio);
+  std::cout << "assumption 1: path max ||psi||^2 / G = " << path_max << "\n";
+  EXPECT_LT(path_max, 1.0);
+  EXPECT_GT(s.worst_ratio, 0.999);
+  // Two actions at the uniform policy attain M = 1/2 exactly: diag(1/2) - (1/4) J has eigenvalue 1/2.
+  const auto e = score_extremes(tabular::tabular_softmax(3, 2, std::vector<double>(6, 0.0)));
+  EXPECT_NEAR(e.hess_norm, 0.5, 1e-15);
+  EXPECT_NEAR(e.score_norm2, 0.5, 1e-15);
+  // Product policy: G = 2 per block; the score of a joint action adds the blocks.
+  const auto prod = tabular::SoftmaxParametrization::product(2, {2, 3});
+  std::vector<double> big(static_cast<std::size_t>(prod->num_params()), 0.0);
+  big[0] = 60;  // agent 1 deterministic on action 0 in state 0
+  big[4] = 60;  // agent 2 (offset 4, s = 0) deterministic on action 0
+  const auto ep = score_extremes(tabular::SoftmaxPolicy<double>(prod, big));
+  EXPECT_GT(ep.score_norm2, 3.99);
+  EXPECT_LE(ep.score_norm2, 4.0);
+  EXPECT_LE(ep.hess_norm, 0.5 + 1e-15);
+}
+
+TEST(AssumptionChecks, Assumption1NegativeControls) {
+  const auto& r = run();
+  auto c = paper_constants(r);
+  c.G = 1.0;  // below the sup 2: large-norm probes exceed it
+  EXPECT_GT(summarize(only(check_assumption_1(r, c, probes()), "grad log pi")).violations, 0);
+  c = paper_constants(r);
+  c.M = 0.2;  // two actions near uniform: Hess norm close to 1/2
+  EXPECT_GT(summarize(only(check_assumption_1(r, c, probes()), "Hess log pi")).violations, 0);
+}
+
+// ---------------------------------------------------------------- assumption 5
+TEST(AssumptionChecks, Assumption5PathLocalHoldsGlobalSupIsInfinite) {
+  const auto& r = run();
+  const auto c = paper_constants(r);
+  const auto res = check_assumption_5(r, c);
+  const auto path = sum(res, "path:");
+  EXPECT_EQ(path.violations, 0);
+  EXPECT_NEAR(path.worst_ratio, 1.0, 1e-9);  // W_omega_path is the max of the same pairs: tight by definition
+  const auto& g = res.back();
+  EXPECT_EQ(g.verdict, Verdict::Fails) << g.witness;
+  EXPECT_NE(g.witness.find("increasing without bound"), std::string::npos) << g.witness;
+  std::cout << "assumption 5 global witness: " << g.witness << "\n";
+  // The exact Var by B7 equals the enumeration's (independent route).
+  const auto& par = *r.models.parametrization;
+  const auto th = test::random_theta(5, 6), tt = test::random_theta(6, 6);
+  tabular::EnumerationRequest req;
+  req.omega_powers = {2.0};
+  const tabular::SoftmaxPolicy<double> p(r.models.parametrization, th), q(r.models.parametrization, tt);
+  const auto en = tabular::enumerate_trajectories(r.models.mdps[0], p, req, &q);
+  EXPECT_NEAR(omega_variance(r.models.mdps[0], par, th, tt), en.omega_moments[0] - 1, 1e-12 * en.omega_moments[0]);
+}
+
+TEST(AssumptionChecks, Assumption5NegativeControl) {
+  const auto& r = run();
+  auto c = paper_constants(r);
+  c.W_omega_path *= 0.5;  // a constant below the realised max
+  EXPECT_GT(summarize(only(check_assumption_5(r, c), "path:")).violations, 0);
+}
+
+// ---------------------------------------------------------------- assumption 3
+TEST(AssumptionChecks, Assumption3VarianceBoundedByCg2) {
+  const auto& r = run();
+  const auto c = paper_constants(r);
+  const auto res = check_assumption_3(r, c, c.C_g, probes());
+  EXPECT_EQ(sum(res, "recomputed").violations, 0);
+  const auto p = sum(res, "path:");
+  const auto q = sum(res, "random search");
+  EXPECT_EQ(p.violations + q.violations, 0);
+  EXPECT_EQ(p.verdict, Verdict::Vacuous);  // C_g^2 is >= 1000 x the path variance
+  std::cout << "assumption 3 random-search witness: " << q.worst.witness << "\n";
+}
+
+TEST(AssumptionChecks, Assumption3NegativeControl) {
+  // C_g computed with a too small horizon: H' = 1 (one step, no discount sum): C_g' = sqrt(G) R.
+  const auto& r = run();
+  const auto c = paper_constants(r);
+  const double Cg_short = std::sqrt(c.G) * (c.R + std::abs(c.baseline));
+  EXPECT_GT(summarize(only(check_assumption_3(r, c, Cg_short, probes()), "path:")).violations, 0);
+}
+
+// ---------------------------------------------------------------- assumption 4
+TEST(AssumptionChecks, Assumption4UndampedFisherIsSingularDampedMeetsEps) {
+  const auto& r = run();
+  const auto c = paper_constants(r);
+  const auto res = check_assumption_4(r, c.mu_F, r.options.preconditioner.damping);
+  const auto und = sum(res, "F undamped");
+  EXPECT_EQ(und.violations, und.evaluated);  // finding: lambda_min(F) = 0 at every iterate and agent
+  EXPECT_EQ(sum(res, "F_i v = 0").violations, 0);
+  const auto dam = sum(res, "(damped)");
+  EXPECT_EQ(dam.violations, 0);
+  EXPECT_EQ(dam.verdict, Verdict::Tight);  // mu_F = eps exactly, since lambda_min(F) = 0
+  // Recorded lambda_min of the run agrees (at rounding level).
+  for (const auto& st : r.states) EXPECT_LT(std::abs(st.exact.agent.col(0).maxCoeff()), 1e-14);
+}
+
+TEST(AssumptionChecks, Assumption4NegativeControl) {
+  const auto& r = run();
+  const double eps = r.options.preconditioner.damping;
+  EXPECT_EQ(summarize(only(check_assumption_4(r, 2 * eps, eps), "(damped)")).violations,
+            static_cast<int>(r.states.size() * 5));
+}
+
+// ---------------------------------------------------------------- lemma 1 (i)
+TEST(AssumptionChecks, Lemma1iSmoothnessHoldsAndIsVacuous) {
+  const auto& r = run();
+  const auto c = paper_constants(r);
+  const auto res = check_lemma_1_i(r, c.L, probes());
+  const auto h = sum(res, "Hess V(theta)||_2 <= L");
+  const auto hj = sum(res, "max_j");
+  const auto g = sum(res, "grad V(x)");
+  EXPECT_EQ(h.violations + hj.violations + g.violations, 0);
+  EXPECT_LT(hj.worst_ratio, 1e-2);  // L overestimates the curvature by more than 100x here
+}
+
+TEST(AssumptionChecks, Lemma1iNegativeControl) {
+  const auto& r = run();
+  const auto c = paper_constants(r);
+  // The worst observed ||Hess V_j|| with a constant just below it must fail.
+  const auto res = check_lemma_1_i(r, c.L, probes());
+  const double worst = summarize(only(res, "max_j")).worst.lhs;
+  EXPECT_GT(summarize(only(check_lemma_1_i(r, 0.9 * worst, probes()), "max_j")).violations, 0);
+  // And a horizon-1 constant L' = R (M + G) (H = 1, no 1/(1-gamma)).
+  const double L1 = c.R * (c.M + c.G);
+  const auto s = summarize(only(check_lemma_1_i(r, L1, probes()), "max_j"));
+  std::cout << "lemma 1 (i): worst ||Hess V_j|| = " << worst << ", L = " << c.L << ", L(H=1) = " << L1
+            << ", violations with L(H=1): " << s.violations << "\n";
+}
+
+// ---------------------------------------------------------------- lemma 1 (ii)
+TEST(AssumptionChecks, Lemma1iiPerTrajectoryBounds) {
+  const auto& r = run();
+  const auto c = paper_constants(r);
+  const auto res = check_lemma_1_ii(r, c.L_g, c.C_g, probes());
+  const auto d = sum(res, "L_g");
+  const auto n = sum(res, "<= C_g");
+  EXPECT_EQ(d.violations + n.violations, 0);
+  EXPECT_GT(d.evaluated, 50);
+  // The enumeration visits every trajectory of positive probability: sum p = 1.
+  const tabular::SoftmaxPolicy<double> p(r.models.parametrization, r.theta0);
+  double total = 0;
+  tabular::for_each_trajectory(r.models.mdps[0], p, [&](const tabular::TrajectoryVisit& v) { total += v.probability; });
+  EXPECT_NEAR(total, 1.0, 1e-12);
+}
+
+TEST(AssumptionChecks, Lemma1iiNegativeControls) {
+  const auto& r = run();
+  const auto c = paper_constants(r);
+  // C_g with a too small horizon (H' = 1: sqrt(G) R) and L_g / 10.
+  const auto res = check_lemma_1_ii(r, c.L_g / 10, std::sqrt(c.G) * c.R, probes());
+  EXPECT_GT(summarize(only(res, "<= C_g")).violations, 0);
+  EXPECT_GT(summarize(only(res, "L_g")).violations, 0);
+  // Too many trajectories: not applicable, never silently skipped.
+  const auto na = check_lemma_1_ii(r, c.L_g, c.C_g, probes(), 100);
+  ASSERT_EQ(na.size(), 1u);
+  EXPECT_EQ(na[0].verdict, Verdict::NotApplicable);
+}
+
+// ---------------------------------------------------------------- lemma 2
+TEST(AssumptionChecks, Lemma2LocalBoundHoldsEqualityIsNot) {
+  const auto& r = run();
+  const auto c = paper_constants(r);
+  const auto res = check_lemma_2(r, c, probes());
+  EXPECT_EQ(sum(res, "W_seg").violations, 0);
+  const auto eq = only(res, "'='");
+  const auto eqs = sum(res, "'='");
+  EXPECT_EQ(eqs.violations, eqs.evaluated);  // finding: "=" is not an identity anywhere
+  double max_ratio = 0, min_ratio = INFINITY;
+  for (const auto& e : eq) {
+    max_ratio = std::max(max_ratio, e.ratio);
+    min_ratio = std::min(min_ratio, e.ratio);
+  }
+  std::cout << "lemma 2: Var / (C_omega^2 ||Delta||^2) in [" << min_ratio << ", " << max_ratio << "]\n";
+  EXPECT_LT(max_ratio, 1.0);
+  sum(res, "C_omega^2 with W_omega_path");
+}
+
+TEST(AssumptionChecks, Lemma2NegativeControl) {
+  // Without the (1 + W_seg) factor the bound H(2HG+M)||Delta||^2 grows quadratically while Var
+  // grows exponentially: far pairs violate it.
+  const auto& r = run();
+  const auto c = paper_constants(r);
+  const auto res = check_lemma_2(r, c, probes(), {20.0, 40.0}, 8, 0.0);
+  EXPECT_GT(summarize(only(res, "W_seg")).violations, 0);
+  // With the grid max the same pairs satisfy it.
+  EXPECT_EQ(summarize(only(check_lemma_2(r, c, probes(), {20.0, 40.0}, 8), "W_seg")).violations, 0);
+}
+
+// ---------------------------------------------------------------- the registry
+TEST(AssumptionChecks, GroupIsRegisteredInOrder) {
+  const auto g = assumption_statements();
+  const std::vector<std::string> labels{"assumption 6", "assumption 0", "assumption 1", "assumption 5", "assumption 3",
+                                        "assumption 4", "lemma 1 (i)", "lemma 1 (ii)", "lemma 2"};
+  ASSERT_EQ(g.size(), labels.size());
+  for (std::size_t k = 0; k < labels.size(); ++k) {
+    EXPECT_EQ(g[k].label, labels[k]);
+    EXPECT_NE(find_statement(labels[k]), nullptr);
+  }
+}
+
+}  // namespace
+}  // namespace mdnpg::proofs_checks
