@@ -9,7 +9,8 @@
 //           softmax policy is a (stationary) policy;
 //   lower = the best V over the run's iterates, and the best deterministic stationary policy
 //           (all A^S of them, when A^S <= 4096): a limit of softmax policies, so <= V*.
-// Checks lower <= upper and upper <= R (1 - gamma^H)/(1 - gamma). The tolerance of each DP is a
+// When the agents share one dynamics (collaborative RL) the DP optimum of the averaged reward is
+// used instead when smaller (B13 (S3)). Checks lower <= upper and |upper| <= R (1 - gamma^H)/(1 - gamma). The tolerance of each DP is a
 // few H S A u |V| (default check_le tolerance 1e-12 |rhs| covers it for these sizes).
 // What it can show: V is bounded (trivially true for finite tabular MDPs) and how wide the bracket
 // on V* (hence on Delta of the Theorem) is. What it cannot show: the exact V* (the sup over
@@ -95,6 +96,23 @@ DeltaBracket delta_bracket(const RunInstance& r) {
   const auto& par = *r.models.parametrization;
   for (const auto& m : mdps) b.v_star_upper += nonstationary_optimum(m);
   b.v_star_upper /= static_cast<double>(mdps.size());
+  b.upper_source = "(1/n) sum_i V_i^{*,nonstat}";
+  // Agents sharing one dynamics (collaborative RL, CHECKLIST B13 (S3)): the DP optimum of the
+  // averaged reward is a tighter valid upper bound (max of a mean <= mean of the maxes).
+  bool shared = true;
+  for (const auto& m : mdps)
+    shared = shared && m.dynamics() == mdps[0].dynamics() && m.initial_distribution() == mdps[0].initial_distribution() &&
+             m.gamma() == mdps[0].gamma() && m.horizon() == mdps[0].horizon();
+  if (shared && mdps.size() > 1) {
+    std::vector<double> avg(mdps[0].entry_rewards().size(), 0.0);
+    for (const auto& m : mdps)
+      for (std::size_t k = 0; k < avg.size(); ++k) avg[k] += m.entry_rewards()[k] / static_cast<double>(mdps.size());
+    const double v = nonstationary_optimum(mdps[0].with_rewards(avg, "averaged reward"));
+    if (v < b.v_star_upper) {
+      b.v_star_upper = v;
+      b.upper_source = "non-stationary DP optimum of the averaged reward (shared dynamics)";
+    }
+  }
   b.value_at_mean0 = global_value(mdps, par, r.theta0);
   b.v_star_lower = b.value_at_mean0;
   b.lower_source = "V(thetabar^0)";
@@ -127,11 +145,14 @@ DeltaBracket delta_bracket(const RunInstance& r) {
 
 std::vector<CheckResult> check_v_star_bracket(const DeltaBracket& b, double value_bound, const std::string& witness) {
   std::vector<CheckResult> out;
-  out.push_back(check_le("assumption 0", "V* bracket: lower (" + b.lower_source + ") <= upper ((1/n) sum_i V_i^{*,nonstat})",
-                         b.v_star_lower, b.v_star_upper, -1,
+  // As Delta_lower <= Delta_upper (both >= 0 when the bracket is right: the lower bound includes
+  // V(thetabar^0)), so that the ratio is meaningful for negative values.
+  out.push_back(check_le("assumption 0", "V* bracket: lower (" + b.lower_source + ") <= upper (" + b.upper_source +
+                             "), as Delta_lower <= Delta_upper",
+                         b.delta_lower, b.delta_upper, -1,
                          witness + "; V*_lower = " + fmt(b.v_star_lower) + ", V*_upper = " + fmt(b.v_star_upper) +
                              ", Delta in [" + fmt(b.delta_lower) + ", " + fmt(b.delta_upper) + "]"));
-  out.push_back(check_le("assumption 0", "V*_upper <= R (1 - gamma^H)/(1 - gamma)", b.v_star_upper, value_bound, -1,
+  out.push_back(check_le("assumption 0", "|V*_upper| <= R (1 - gamma^H)/(1 - gamma)", std::abs(b.v_star_upper), value_bound, -1,
                          witness + "; V*_upper = " + fmt(b.v_star_upper)));
   return out;
 }

@@ -148,9 +148,34 @@ TEST(AssumptionChecks, Assumption0NegativeControls) {
   c.R *= 0.01;  // a wrong reward range: the bound R(1-gamma^H)/(1-gamma) is exceeded
   EXPECT_GT(summarize(check_assumption_0(r, c)).violations, 0);
   auto b = delta_bracket(r);
-  std::swap(b.v_star_lower, b.v_star_upper);  // a bracket upside down
-  const auto res = check_v_star_bracket(b, 1e9, "swapped");
+  b.v_star_lower = b.v_star_upper + 0.5;  // a lower bound above the upper one
+  b.delta_lower = b.v_star_lower - b.value_at_mean0;
+  auto res = check_v_star_bracket(b, 1e9, "corrupted");
   EXPECT_EQ(res[0].verdict, Verdict::Fails);
+  res = check_v_star_bracket(b, 0.5 * std::abs(b.v_star_upper), "bound too small");
+  EXPECT_EQ(res[1].verdict, Verdict::Fails);
+}
+
+TEST(AssumptionChecks, Assumption0SharedDynamicsUsesTheAveragedRewardDp) {
+  // Two agents on one dynamics with opposite rewards: the averaged reward is 0, so V* = 0, while
+  // (1/n) sum_i V_i^* > 0. The tighter bound is used, and both dominate every policy.
+  const auto m0 = test::random_tiny_mdp(51, {.S = 3, .A = 2, .H = 3, .gamma = 0.9});
+  std::vector<double> neg = m0.entry_rewards();
+  for (auto& x : neg) x = -x;
+  core::AgentModels m;
+  m.mdps = {m0, m0.with_rewards(neg, "negated")};
+  m.parametrization = tabular::SoftmaxParametrization::tabular(3, 2);
+  core::MdnpgOptions o;
+  o.iterations = 2;
+  o.preconditioner.damping = 0.1;
+  Eigen::MatrixXd W(2, 2);
+  W << .5, .5, .5, .5;
+  const auto r = make_run_instance(m, W, o, std::vector<double>(6, 0.0), "opposite rewards");
+  const auto b = delta_bracket(r);
+  EXPECT_NEAR(b.v_star_upper, 0.0, 1e-15);
+  EXPECT_NE(b.upper_source.find("averaged reward"), std::string::npos);
+  EXPECT_GT(0.5 * (nonstationary_optimum(m.mdps[0]) + nonstationary_optimum(m.mdps[1])), 0.1);
+  EXPECT_EQ(summarize(check_assumption_0(r, paper_constants(r))).violations, 0);
 }
 
 // ---------------------------------------------------------------- assumption 1
