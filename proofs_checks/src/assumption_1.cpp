@@ -58,11 +58,12 @@ ScoreExtremes score_extremes(const tabular::SoftmaxPolicy<double>& policy) {
 }
 
 namespace {
-void add_pair(std::vector<CheckResult>& out, const ScoreExtremes& e, const PaperConstants& c, const std::string& w) {
-  out.push_back(check_le("assumption 1", "max_{s,a} ||grad log pi(a|s)||^2 <= G", e.score_norm2, c.G, -1,
+void add_pair(std::vector<CheckResult>& out, const ScoreExtremes& e, const PaperConstants& c, const std::string& where,
+              const std::string& w) {
+  out.push_back(check_le("assumption 1", "max_{s,a} ||grad log pi(a|s)||^2 <= G (" + where + ")", e.score_norm2, c.G, -1,
                          w + "; at (s,a) = (" + std::to_string(e.score_state) + "," + std::to_string(e.score_action) +
                              "), G = " + fmt(c.G)));
-  out.push_back(check_le("assumption 1", "max_s ||Hess log pi(.|s)||_2 <= M", e.hess_norm, c.M, -1,
+  out.push_back(check_le("assumption 1", "max_s ||Hess log pi(.|s)||_2 <= M (" + where + ")", e.hess_norm, c.M, -1,
                          w + "; at s = " + std::to_string(e.hess_state) + ", M = " + fmt(c.M)));
 }
 }  // namespace
@@ -87,13 +88,13 @@ std::vector<CheckResult> check_assumption_1(const RunInstance& r, const PaperCon
         wh = static_cast<int>(i);
       }
     }
-    add_pair(out, worst, c,
+    add_pair(out, worst, c, "iterates",
              r.description + "; iterate t = " + std::to_string(t) + " (score max at agent " + std::to_string(ws) +
                  ", Hessian max at agent " + std::to_string(wh) + ")");
   }
   const auto probes = probe_thetas(r.models.parametrization->num_params(), p);
   for (std::size_t k = 0; k < probes.size(); ++k)
-    add_pair(out, score_extremes(policy(r, probes[k])), c,
+    add_pair(out, score_extremes(policy(r, probes[k])), c, "probes",
              r.description + "; probe theta #" + std::to_string(k) + " (seed " + std::to_string(p.seed) +
                  ", |theta|_inf <= " + fmt(p.scales[k / static_cast<std::size_t>(std::max(1, p.per_scale))]) + ")");
   return out;

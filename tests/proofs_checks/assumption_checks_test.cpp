@@ -3,6 +3,7 @@
 // negative control per statement (a broken premise or a wrong constant must make the check fail).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <iostream>
 
 #include "mdnpg/proofs_checks/assumption_checks.hpp"
@@ -186,11 +187,10 @@ TEST(AssumptionChecks, Assumption1ScoresAndHessians) {
   const auto s = sum(res, "grad log pi");
   const auto h = sum(res, "Hess log pi");
   EXPECT_EQ(s.violations + h.violations, 0);
-  // Path only (first 14 pairs: t = 0..13): below the sup; probes with |theta| up to 100 approach G.
-  double path_max = 0;
-  for (std::size_t k = 0; k < 2 * r.states.size() + 2; k += 2) path_max = std::max(path_max, res[k].ratio);
-  std::cout << "assumption 1: path max ||psi||^2 / G = " << path_max << "\n";
+  // On the path: below the sup; probes with |theta| up to 100 approach G.
+  const double path_max = sum(res, "G (iterates)").worst_ratio;
   EXPECT_LT(path_max, 1.0);
+  EXPECT_GT(sum(res, "G (probes)").worst_ratio, 0.999);
   EXPECT_GT(s.worst_ratio, 0.999);
   // Two actions at the uniform policy attain M = 1/2 exactly: diag(1/2) - (1/4) J has eigenvalue 1/2.
   const auto e = score_extremes(tabular::tabular_softmax(3, 2, std::vector<double>(6, 0.0)));
@@ -386,5 +386,42 @@ TEST(AssumptionChecks, GroupIsRegisteredInOrder) {
   }
 }
 
+}  // namespace
+}  // namespace mdnpg::proofs_checks
+
+namespace mdnpg::proofs_checks {
+namespace {
+// The per-equation breakdown of the group on the default suite (for MAP_assumption.md; slow,
+// disabled: run with --gtest_also_run_disabled_tests --gtest_filter='*DefaultSuiteBreakdown').
+TEST(AssumptionChecks, DISABLED_DefaultSuiteBreakdown) {
+  const auto ctx = make_suite("default", 0);
+  for (const auto& r : ctx.runs) {
+    std::cout << r.description.substr(0, 40) << ": V(thetabar^t) =";
+    for (const auto& rec : r.records) std::cout << " " << rec.value_at_mean;
+    std::cout << "\n";
+  }
+  for (const auto& st : assumption_statements()) {
+    const auto res = st.run(ctx);
+    std::vector<std::string> eqs;
+    for (const auto& r : res)
+      if (std::find(eqs.begin(), eqs.end(), r.equation) == eqs.end()) eqs.push_back(r.equation);
+    for (const auto& e : eqs) {
+      std::vector<CheckResult> sel;
+      for (const auto& r : res)
+        if (r.equation == e) sel.push_back(r);
+      const auto s = summarize(sel);
+      double max_ratio = -INFINITY;
+      const CheckResult* worst = nullptr;
+      for (const auto& r : sel)
+        if (r.verdict != Verdict::NotApplicable && r.ratio > max_ratio) {
+          max_ratio = r.ratio;
+          worst = &r;
+        }
+      std::cout << "| " << st.label << " | " << e << " | " << s.evaluated << " | " << s.violations << " | "
+                << to_string(s.verdict) << " | " << max_ratio << " | " << (worst ? worst->lhs : NAN) << " | "
+                << (worst ? worst->rhs : NAN) << " | " << (worst ? worst->witness.substr(0, 260) : "") << " |\n";
+    }
+  }
+}
 }  // namespace
 }  // namespace mdnpg::proofs_checks
