@@ -171,6 +171,56 @@ TEST(AssumptionProperties, ImportanceWeightVarianceLocalBound) {  // `lemma 2`
   w.print("lemma 2 Var / (H(2HG+M)(1+W_seg)||Delta||^2)");
 }
 
+TEST(AssumptionProperties, ImportanceWeightVarianceIsUnbounded) {  // `assumption 5` (finding)
+  // theta = theta~ + s dir, dir = -e_{(x, 0)} for every state x. Per state the one-step factor is
+  // f_x = E_{a ~ pi~}[pi~(a|x)/pi(a|x)] = 1 + p (1 - p)(2 cosh s - 2), p = pi~(0|x), and by backward
+  // induction E_theta[omega^2] = E_{theta~}[prod_h pi~/pi] >= (min_x f_x)^H: Var -> infinity.
+  Worst w;
+  EXPECT_TRUE(rc::check("Var(omega) >= (min_x f_x)^H - 1, unbounded in s", [&] {
+    const auto c = *tiny_case();
+    if (c.par->num_actions() == 1) {  // one action: omega = 1 identically, Var = 0
+      RC_ASSERT(std::abs(omega_variance(c.mdp, *c.par, c.theta, c.theta2)) <= 1e-14);
+      return;
+    }
+    const int S = c.par->num_states(), A = c.par->num_actions();
+    const tabular::SoftmaxPolicy<double> tilde(c.par, c.theta);
+    std::vector<double> pi(static_cast<std::size_t>(A));
+    for (double s : {1.0, 4.0, 16.0}) {
+      double fmin = INFINITY;
+      for (int x = 0; x < S; ++x) {
+        tilde.probabilities(x, pi.data());
+        double rest = 0;  // 1 - p as the sum of the other probabilities (no cancellation when p ~ 1)
+        for (int a = 1; a < A; ++a) rest += pi[static_cast<std::size_t>(a)];
+        fmin = std::min(fmin, 1 + pi[0] * rest * (2 * std::cosh(s) - 2));
+      }
+      auto th = c.theta;
+      for (int x = 0; x < S; ++x) th[static_cast<std::size_t>(x * A)] -= s;
+      const double var = omega_variance(c.mdp, *c.par, th, c.theta);
+      const double lower = std::pow(fmin, c.mdp.horizon()) - 1;
+      RC_ASSERT(var >= lower * (1 - 1e-12) - 1e-14);
+      if (s == 16.0 && lower > 0) w.see(lower / var, c.what);
+    }
+  }));
+  w.print("assumption 5 lower bound / Var at s = 16 (<= 1)");
+}
+
+TEST(AssumptionProperties, ProductPolicyScoresWithinGPerBlock) {  // `assumption 1`, product policy
+  Worst ws;
+  EXPECT_TRUE(rc::check("product softmax: ||psi||^2 <= 2 n_agents, ||Hess log pi|| <= 1/2", [&] {
+    const int S = *rc::gen::inRange(1, 4);
+    const auto sizes = *rc::gen::container<std::vector<int>>(static_cast<std::size_t>(*rc::gen::inRange(1, 4)), rc::gen::inRange(1, 4));
+    const auto par = tabular::SoftmaxParametrization::product(S, sizes);
+    const double scale = *rc::gen::element(0.5, 5.0, 80.0);
+    const auto th = test::random_theta(*rc::gen::arbitrary<std::uint32_t>(), static_cast<std::size_t>(par->num_params()), scale);
+    const auto e = score_extremes(tabular::SoftmaxPolicy<double>(par, th));
+    const double G = 2.0 * static_cast<double>(sizes.size());
+    RC_ASSERT(e.score_norm2 <= G * (1 + kRel));
+    RC_ASSERT(e.hess_norm <= 0.5 * (1 + kRel));
+    ws.see(e.score_norm2 / G, std::to_string(sizes.size()) + " agents, scale " + std::to_string(scale));
+  }));
+  ws.print("assumption 1 product score / (2 n)");
+}
+
 TEST(AssumptionProperties, DoublyStochasticMixturesOfPermutations) {  // `assumption 6`
   Worst w;
   EXPECT_TRUE(rc::check("a convex combination of permutations is doubly stochastic with rho <= 1", [&] {
