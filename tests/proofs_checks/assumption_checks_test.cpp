@@ -398,6 +398,18 @@ TEST(AssumptionChecks, DISABLED_DefaultSuiteBreakdown) {
   for (const auto& r : ctx.runs) {
     std::cout << r.description.substr(0, 40) << ": V(thetabar^t) =";
     for (const auto& rec : r.records) std::cout << " " << rec.value_at_mean;
+    const auto b = delta_bracket(r);
+    bool shared = true;
+    for (const auto& m : r.models.mdps) shared = shared && m.dynamics() == r.models.mdps[0].dynamics();
+    std::cout << "\n  bracket [" << b.v_star_lower << " (" << b.lower_source << "), " << b.v_star_upper << " ("
+              << b.upper_source << ")], shared dynamics: " << shared;
+    if (shared) {
+      std::vector<double> avg(r.models.mdps[0].entry_rewards().size(), 0.0);
+      for (const auto& m : r.models.mdps)
+        for (std::size_t k = 0; k < avg.size(); ++k) avg[k] += m.entry_rewards()[k] / static_cast<double>(r.models.mdps.size());
+      std::cout << ", averaged-reward DP optimum " << nonstationary_optimum(r.models.mdps[0].with_rewards(avg, "avg"));
+      for (const auto& m : r.models.mdps) std::cout << ", V_i^* " << nonstationary_optimum(m);
+    }
     std::cout << "\n";
   }
   for (const auto& st : assumption_statements()) {
