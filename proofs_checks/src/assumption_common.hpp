@@ -46,13 +46,4 @@ inline CheckResult not_applicable(std::string label, std::string equation, Check
   na.witness = std::move(witness);
   return na;
 }
-/// Keeps the result with the largest ratio (for aggregation over many evaluations of one t).
-inline void keep_worst(CheckResult& worst, bool& have, CheckResult cand) {
-  const bool cand_fail = cand.verdict == Verdict::Fails, worst_fail = have && worst.verdict == Verdict::Fails;
-  if (!have || (cand_fail && !worst_fail) || (cand_fail == worst_fail && cand.ratio > worst.ratio)) {
-    worst = std::move(cand);
-    have = true;
-  }
-}
-
 }  // namespace mdnpg::proofs_checks::assume_detail
