@@ -1,7 +1,59 @@
+// The model group: the modelling identities of Sections 1 and 2.1 (CHECKLIST §2), evaluated on
+// the suite runs' models at a few iterates theta_i^t and, where enumeration is needed, on tiny
+// models built here from ctx.seed (Garnet S=3, A=2, H=4: 3888 trajectories).
+#include "mdnpg/proofs_checks/model_checks.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
+#include "mdnpg/tabular/random.hpp"
 
 namespace mdnpg::proofs_checks {
+namespace {
 
-std::vector<Statement> model_statements() { return {}; }
+constexpr int kIterates = 3;  // iterates per run (first, middle, last)
+
+std::vector<ModelPoint> all_points(const SuiteContext& ctx) {
+  std::vector<ModelPoint> pts;
+  for (const auto& r : ctx.runs) {
+    auto p = run_points(r, kIterates);
+    pts.insert(pts.end(), p.begin(), p.end());
+  }
+  auto t = tiny_points(ctx.seed, 4);
+  pts.insert(pts.end(), t.begin(), t.end());
+  return pts;
+}
+
+void append(std::vector<CheckResult>& all, std::vector<CheckResult> r) { all.insert(all.end(), r.begin(), r.end()); }
+
+}  // namespace
+
+std::vector<Statement> model_statements() {
+  return {
+      {"eq: grad1", "Section 2.1.2, eq. grad1: grad V = E[grad log p(tau) R(tau)] (CHECKLIST 2.1)", CheckKind::Identity,
+       [](const SuiteContext& ctx) { return check_grad2(all_points(ctx), {0.0}, reinforce_estimator(), "eq: grad1"); }},
+      {"eq: grad2", "Section 2.1.2, eq. grad2: E[g_i] = grad V_i for any constant baseline (CHECKLIST 2.1)", CheckKind::Identity,
+       [](const SuiteContext& ctx) { return check_grad2(all_points(ctx), {-2.0, 0.5, 10.0}, reinforce_estimator(), "eq: grad2"); }},
+      {"eq important sampling", "Section 2.1.2, eq. important sampling and the unbiasedness claim before it (CHECKLIST 2.2)",
+       CheckKind::Identity,
+       [](const SuiteContext& ctx) {
+         std::vector<CheckResult> all;
+         for (const auto& r : ctx.runs) append(all, check_important_sampling(run_pairs(r, kIterates), r.options.baseline, paper_log_weight()));
+         for (double step : {0.3, 1.5}) append(all, check_important_sampling(tiny_pairs(ctx.seed, 3, step), 0.5, paper_log_weight()));
+         return all;
+       }},
+      {"eq important sampling: momentum mean",
+       "derived from eq. important sampling and the estimator after it: E[v^{t+1}|F_t] - grad V(theta^{t+1}) = (1-beta)(v^t - grad V(theta^t)) (CHECKLIST 2.3)",
+       CheckKind::Identity,
+       [](const SuiteContext& ctx) {
+         std::vector<CheckResult> all;
+         for (const auto& r : ctx.runs) append(all, check_momentum_mean(r, 4, paper_momentum_estimator()));
+         append(all, check_momentum_mean(tiny_run(ctx.seed), 6, paper_momentum_estimator()));
+         return all;
+       }},
+      {"npg optimization", "Section 2.1.3, eqs. penalized KL and npg optimization: KL(p_theta||p_theta+delta) vs delta^T F delta (CHECKLIST 2.4)",
+       CheckKind::Identity,
+       [](const SuiteContext& ctx) { return check_npg_optimization(all_points(ctx), trajectory_fisher(), ctx.seed); }},
+      {"eq: npgupdate", "Section 2.1.3, eq. npgupdate: grad V in range(F), so theta + eta F^+ grad V solves npg optimization (CHECKLIST 2.4)",
+       CheckKind::Identity, [](const SuiteContext& ctx) { return check_npg_range(all_points(ctx), nullptr); }},
+  };
+}
 
 }  // namespace mdnpg::proofs_checks

@@ -1,0 +1,109 @@
+// `npg optimization` with `penalized KL`, and the range condition behind `eq: npgupdate`
+// (Section 2.1.3, CHECKLIST 2.4).
+//   penalized KL:     min_theta <-grad V, theta - theta^t> + (1/(2 eta)) KL(p(.|theta^t); p(.|theta));
+//   npg optimization: min_theta <-grad V, theta - theta^t> + (1/(2 eta)) (theta - theta^t)^T F (theta - theta^t),
+//   F = E[grad log p grad log p^T] (the trajectory FIM, = H F of `def fim`), "approximating KL by its
+//   second order information"; eq: npgupdate: the minimiser is theta^t + eta F^+ grad V.
+// As written, the two problems agree to second order iff KL(p_theta || p_{theta+delta}) ~ delta^T F delta.
+// Computed per point, for a random unit direction u (from the seed) and delta = s u:
+//   r_c(s) = KL(s) / (c s^2 u^T F u), KL exact (B9, tabular::trajectory_kl), for c = 1 (the paper's
+//   quadratic) and c = 1/2 (the second-order Taylor term), at s = 2e-3 and 1e-3; the limit is
+//   estimated by Richardson, r*(s) = 2 r(s) - r(2s), and compared with 1. The tolerance is the
+//   first-order variation |r(s) - r(2s)| (an upper bound of the O(s^2) remainder that Richardson
+//   leaves, for s this small) plus the rounding of KL (relative 8 S A H u (4 H s) / KL).
+// Range condition: ||F F^+ grad V - grad V|| with F F^+ = U_r U_r^T from the SVD (singular values
+// above d eps sigma_max), tolerance 16 d u ||grad V||. It holds for every softmax policy (grad V
+// and range(F) both lie in span{psi(s,a): (s,a) reachable}), so its negative control is a gradient
+// shifted by a null-space vector of F. What it cannot show: the quality of the quadratic model for
+// finite steps (only its limit).
+#include <Eigen/SVD>
+#include <cmath>
+
+#include "mdnpg/proofs_checks/model_checks.hpp"
+#include "mdnpg/tabular/error.hpp"
+#include "mdnpg/tabular/random.hpp"
+#include "mdnpg/tabular/tolerance.hpp"
+
+namespace mdnpg::proofs_checks {
+namespace {
+
+Eigen::MatrixXd dense(const tabular::BlockFisher<double>& F) {
+  const auto v = F.to_dense();
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(v.data(), F.dim, F.dim);
+}
+
+}  // namespace
+
+FisherFn trajectory_fisher() {
+  return [](const tabular::TabularMdp& mdp, const tabular::SoftmaxPolicy<double>& p) {
+    return Eigen::MatrixXd(mdp.horizon() * dense(tabular::fisher_information_horizon_averaged(mdp, p)));
+  };
+}
+FisherFn discounted_fisher() {
+  return [](const tabular::TabularMdp& mdp, const tabular::SoftmaxPolicy<double>& p) {
+    return dense(tabular::fisher_information_discounted(mdp, p));
+  };
+}
+
+std::vector<CheckResult> check_npg_optimization(const std::vector<ModelPoint>& points, const FisherFn& fisher, std::uint64_t seed) {
+  std::vector<CheckResult> out;
+  const double u = tol::kUnitRoundoff;
+  std::uint64_t idx = 0;
+  for (const auto& pt : points) {
+    const auto pol = pt.policy();
+    const Eigen::MatrixXd F = fisher(pt.mdp, pol);
+    Rng rng(derive_seed(seed, 5000 + idx++));
+    Eigen::VectorXd dir(static_cast<Eigen::Index>(pt.theta.size()));
+    for (auto& x : dir) x = rng.normal();
+    dir.normalize();
+    const double uFu = dir.dot(F * dir);
+    const auto kl_at = [&](double s) {
+      auto th = pt.theta;
+      for (std::size_t k = 0; k < th.size(); ++k) th[k] += s * dir(static_cast<Eigen::Index>(k));
+      return tabular::trajectory_kl(pt.mdp, pol, tabular::SoftmaxPolicy<double>(pt.param, th));
+    };
+    const double s = 1e-3;
+    const double kl1 = kl_at(s), kl2 = kl_at(2 * s), kl10 = kl_at(10 * s), kl100 = kl_at(100 * s);
+    const double H = pt.mdp.horizon(), SA = static_cast<double>(pt.mdp.num_states() * pt.mdp.num_actions());
+    const double round_rel = 8 * SA * H * u * (4 * H * s) / std::max(kl1, std::numeric_limits<double>::min());
+    for (double c : {1.0, 0.5}) {
+      const double r1 = kl1 / (c * s * s * uFu), r2 = kl2 / (c * 4 * s * s * uFu);
+      const double rstar = 2 * r1 - r2;
+      const std::string eq = c == 1.0 ? "lim_{s->0} KL(p_theta || p_{theta+s u}) / ((s u)^T F (s u)) = 1 (the paper's quadratic)"
+                                      : "lim_{s->0} KL(p_theta || p_{theta+s u}) / ((1/2)(s u)^T F (s u)) = 1 (second-order Taylor)";
+      out.push_back(check_identity("npg optimization", eq, rstar, 1.0, std::abs(r1 - r2) + round_rel * 4,
+                                   pt.where + "; u random unit (seed " + std::to_string(seed) + ", #" + std::to_string(idx - 1) +
+                                       "); ratio at s = 1e-1, 1e-2, 2e-3, 1e-3: " + format_value(kl100 / (c * 1e-2 * uFu)) + ", " +
+                                       format_value(kl10 / (c * 1e-4 * uFu)) + ", " + format_value(r2) + ", " + format_value(r1) +
+                                       "; u^T F u = " + format_value(uFu)));
+    }
+  }
+  return out;
+}
+
+std::vector<CheckResult> check_npg_range(const std::vector<ModelPoint>& points,
+                                         const std::function<Eigen::VectorXd(const ModelPoint&)>& gradient_shift) {
+  std::vector<CheckResult> out;
+  for (const auto& pt : points) {
+    const auto pol = pt.policy();
+    const Eigen::MatrixXd F = trajectory_fisher()(pt.mdp, pol);
+    const auto gv = tabular::policy_gradient(pt.mdp, pol);
+    Eigen::VectorXd g = Eigen::Map<const Eigen::VectorXd>(gv.data(), static_cast<Eigen::Index>(gv.size()));
+    if (gradient_shift) g += gradient_shift(pt);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(F, Eigen::ComputeFullU);
+    const auto& sv = svd.singularValues();
+    const double d = static_cast<double>(F.rows());
+    const double cut = d * std::numeric_limits<double>::epsilon() * (sv.size() ? sv(0) : 0.0);
+    Eigen::Index rnk = 0;
+    while (rnk < sv.size() && sv(rnk) > cut) ++rnk;
+    const Eigen::MatrixXd Ur = svd.matrixU().leftCols(rnk);
+    const double res = (Ur * (Ur.transpose() * g) - g).norm();
+    out.push_back(check_identity("eq: npgupdate", "||F F^+ grad V - grad V|| = 0 (grad V in range(F), so F^+ grad V minimises npg optimization)",
+                                 res, 0.0, 16 * d * tol::kUnitRoundoff * std::max(g.norm(), 1e-300),
+                                 pt.where + "; rank(F) = " + std::to_string(rnk) + " of " + std::to_string(F.rows()) +
+                                     ", ||grad V|| = " + format_value(g.norm())));
+  }
+  return out;
+}
+
+}  // namespace mdnpg::proofs_checks
