@@ -3,6 +3,7 @@
 // models built here from ctx.seed (Garnet S=3, A=2, H=4: 3888 trajectories).
 #include "mdnpg/proofs_checks/model_checks.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
+#include "mdnpg/tabular/environments.hpp"
 #include "mdnpg/tabular/random.hpp"
 
 namespace mdnpg::proofs_checks {
@@ -19,6 +20,22 @@ std::vector<ModelPoint> all_points(const SuiteContext& ctx) {
   auto t = tiny_points(ctx.seed, 4);
   pts.insert(pts.end(), t.begin(), t.end());
   return pts;
+}
+
+/// A tiny collaborative model (cooperative navigation on a 1x2 grid, 2 agents, H = 2: 4 joint
+/// states, 25 joint actions, 40000 trajectories) with its product policy at a random theta.
+ModelPoint tiny_coop(std::uint64_t seed) {
+  tabular::CoopNavOptions c;
+  c.rows = 1;
+  c.cols = 2;
+  c.num_agents = 2;
+  c.horizon = 2;
+  c.seed = derive_seed(seed, 7700);
+  const auto cm = tabular::cooperative_navigation(c);
+  Rng rng(derive_seed(seed, 7701));
+  std::vector<double> th(static_cast<std::size_t>(cm.parametrization()->num_params()));
+  for (auto& x : th) x = rng.normal();
+  return {cm.agent(0), cm.parametrization(), th, "tiny coop-nav(1x2, n=2, H=2, seed=" + std::to_string(c.seed) + ") agent 0, product policy, theta ~ N(0,I)"};
 }
 
 void append(std::vector<CheckResult>& all, std::vector<CheckResult> r) { all.insert(all.end(), r.begin(), r.end()); }
@@ -53,6 +70,41 @@ std::vector<Statement> model_statements() {
        [](const SuiteContext& ctx) { return check_npg_optimization(all_points(ctx), trajectory_fisher(), ctx.seed); }},
       {"eq: npgupdate", "Section 2.1.3, eq. npgupdate: grad V in range(F), so theta + eta F^+ grad V solves npg optimization (CHECKLIST 2.4)",
        CheckKind::Identity, [](const SuiteContext& ctx) { return check_npg_range(all_points(ctx), nullptr); }},
+      {"fim 2", "Section 2.1.3, eq. fim 2: the cross terms of E[(sum psi)(sum psi)^T] vanish (CHECKLIST 2.5)", CheckKind::Identity,
+       [](const SuiteContext& ctx) {
+         auto pts = tiny_points(ctx.seed, 4);
+         pts.push_back(tiny_coop(ctx.seed));
+         return check_fim_2(pts, false);
+       }},
+      {"eq limit", "Section 2.1.3, eq. limit: averaged FIM -> stationary FIM (CHECKLIST 2.6)", CheckKind::Identity,
+       [](const SuiteContext& ctx) { return check_fim_limit(all_points(ctx), nullptr); }},
+      {"eq discounted FIM", "Section 2.1.3, eq. discounted FIM and the two equalities after it (CHECKLIST 2.6)", CheckKind::Identity,
+       [](const SuiteContext& ctx) {
+         const auto pts = all_points(ctx);
+         auto all = check_discounted_fim(pts, false);
+         append(all, check_discounted_fim(pts, true));
+         return all;
+       }},
+      {"lemma: FIM", "Lemma lemma: FIM, eq. lemmafim: block-diagonal FIM of the product policy (CHECKLIST 2.7)", CheckKind::Identity,
+       [](const SuiteContext& ctx) {
+         std::vector<CheckResult> all;
+         auto pts = std::vector<ModelPoint>{tiny_coop(ctx.seed)};
+         for (const auto& r : ctx.runs)
+           if (r.models.parametrization->kind() == tabular::PolicyKind::ProductSoftmax) {
+             auto p = run_points(r, kIterates);
+             pts.insert(pts.end(), p.begin(), p.end());
+           }
+         for (const auto& p : pts) append(all, check_lemma_fim(p, p.param->agent_blocks(), p.param->action_sizes()));
+         return all;
+       }},
+      {"eq: gt", "Section 2.1.1, eq. gt and the dynamic average consensus after it (CHECKLIST 2.8)", CheckKind::Identity,
+       [](const SuiteContext& ctx) {
+         std::vector<CheckResult> all;
+         for (const auto& r : ctx.runs)
+           append(all, check_gt(gradient_tracking_run(r.models, r.W, r.options.step_size, r.options.iterations,
+                                                      r.description.substr(0, r.description.find(", eta=")))));
+         return all;
+       }},
   };
 }
 
