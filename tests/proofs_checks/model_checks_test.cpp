@@ -8,6 +8,7 @@
 #include "mdnpg/proofs_checks/model_checks.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
 #include "mdnpg/tabular/environments.hpp"
+#include "mdnpg/tabular/random.hpp"
 #include "support/graphs.hpp"
 
 namespace mdnpg::proofs_checks {
@@ -108,6 +109,111 @@ TEST(ModelChecksTest, NpgRangeConditionHoldsAndFailsOffTheRange) {
     return v;
   };
   EXPECT_EQ(summarize(check_npg_range(pts, shift)).violations, 3);
+}
+
+tabular::CollaborativeModel tiny_coop_model() {
+  tabular::CoopNavOptions c;
+  c.rows = 1;
+  c.cols = 2;
+  c.num_agents = 2;
+  c.horizon = 2;
+  c.seed = kSeed;
+  return tabular::cooperative_navigation(c);
+}
+
+ModelPoint tiny_coop_point(const tabular::CollaborativeModel& cm) {
+  Rng rng(kSeed);
+  std::vector<double> th(static_cast<std::size_t>(cm.parametrization()->num_params()));
+  for (auto& x : th) x = rng.normal();
+  return {cm.agent(0), cm.parametrization(), th, "tiny coop"};
+}
+
+TEST(ModelChecksTest, Fim2CrossTermsVanishButNotWithTheReturnInside) {
+  const auto cm = tiny_coop_model();
+  auto pts = tiny_points(kSeed, 3);
+  pts.push_back(tiny_coop_point(cm));
+  const auto ok = summarize(check_fim_2(pts, false));
+  EXPECT_EQ(ok.evaluated, 8);  // two identities per point
+  EXPECT_EQ(ok.violations, 0) << ok.worst.witness;
+  const auto bad = summarize(check_fim_2(pts, true));
+  EXPECT_EQ(bad.evaluated, 4);
+  EXPECT_EQ(bad.violations, 4);
+}
+
+TEST(ModelChecksTest, FimLimitIsTheStationaryFisherAndNotTheInitialOne) {
+  const auto pts = tiny_points(kSeed, 3);
+  const auto ok = summarize(check_fim_limit(pts, nullptr));
+  EXPECT_EQ(ok.evaluated, 3);
+  EXPECT_EQ(ok.violations, 0) << ok.worst.witness;
+  EXPECT_EQ(ok.worst.verdict, Verdict::Holds);
+  // negative control: rho0 in place of d^pi
+  const auto rho0 = [](const ModelPoint& p) {
+    const auto& r = p.mdp.initial_distribution();
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size())));
+  };
+  EXPECT_EQ(summarize(check_fim_limit(pts, rho0)).violations, 3);
+}
+
+TEST(ModelChecksTest, StationaryDistributionIsInvariant) {
+  for (const auto& p : tiny_points(kSeed, 2)) {
+    const auto pol = p.policy();
+    const auto d = stationary_distribution(p.mdp, pol);
+    ASSERT_EQ(d.size(), 3);
+    // one step of P_pi from d: d_1 of the model started at d
+    std::vector<double> next(3, 0.0);
+    std::vector<double> pi(2);
+    for (int s = 0; s < 3; ++s) {
+      pol.probabilities(s, pi.data());
+      for (int a = 0; a < 2; ++a)
+        for (auto k = p.mdp.row_begin(s, a); k < p.mdp.row_end(s, a); ++k) next[static_cast<std::size_t>(p.mdp.next_state(k))] += d(s) * pi[static_cast<std::size_t>(a)] * p.mdp.probability(k);
+    }
+    for (int s = 0; s < 3; ++s) EXPECT_NEAR(next[static_cast<std::size_t>(s)], d(s), 1e-14);
+    EXPECT_NEAR(d.sum(), 1.0, 1e-15);
+  }
+}
+
+TEST(ModelChecksTest, DiscountedFimAsWrittenIsOffByOneOverOneMinusGamma) {
+  const auto pts = tiny_points(kSeed, 3);
+  const auto paper = check_discounted_fim(pts, false);
+  const auto d_rho = only(paper, "E[sum_h gamma^h psi psi^T] = E_{s~d_rho}");
+  EXPECT_EQ(d_rho.evaluated, 3);
+  EXPECT_EQ(d_rho.violations, 3);  // the finding
+  EXPECT_NE(d_rho.worst.witness.find("= 10.0000000000000"), std::string::npos) << d_rho.worst.witness;  // ratio 1/(1-0.9)
+  const auto geo = only(paper, "E[sum_h gamma^h psi psi^T] = E_{H~Geo");
+  EXPECT_EQ(geo.evaluated, 3);
+  EXPECT_EQ(geo.violations, 0) << geo.worst.witness;
+  const auto corrected = summarize(check_discounted_fim(pts, true));
+  EXPECT_EQ(corrected.violations, 0) << corrected.worst.witness;
+}
+
+TEST(ModelChecksTest, LemmaFimBlockDiagonalForTheProductPolicyOnly) {
+  const auto cm = tiny_coop_model();
+  const auto p = tiny_coop_point(cm);
+  const auto ok = summarize(check_lemma_fim(p, p.param->agent_blocks(), p.param->action_sizes()));
+  EXPECT_EQ(ok.evaluated, 2);
+  EXPECT_EQ(ok.violations, 0) << ok.worst.witness;
+  // negative control: the same per-agent coordinates with an interaction term
+  const auto q = coupled_joint_softmax(cm.agent(0), cm.action_sizes(), p.theta, 1.5);
+  const auto res = check_lemma_fim(q, p.param->agent_blocks(), cm.action_sizes());
+  EXPECT_EQ(only(res, "F_i(theta_i) is block diagonal").violations, 1);
+  EXPECT_GT(only(res, "F_i(theta_i) is block diagonal").worst.lhs, 1e-3);
+  EXPECT_EQ(only(res, "diagonal blocks").violations, 0);  // the marginal formula still holds
+  // with c = 0 the coupled softmax is the product policy again
+  const auto q0 = coupled_joint_softmax(cm.agent(0), cm.action_sizes(), p.theta, 0.0);
+  EXPECT_EQ(summarize(check_lemma_fim(q0, p.param->agent_blocks(), cm.action_sizes())).violations, 0);
+}
+
+TEST(ModelChecksTest, GradientTrackingAverageConsensusNeedsColumnStochasticW) {
+  core::AgentModels m;
+  for (const auto& p : tiny_points(kSeed, 3)) m.mdps.push_back(p.mdp);
+  m.parametrization = tabular::SoftmaxParametrization::tabular(3, 2);
+  const auto ok = summarize(check_gt(gradient_tracking_run(m, test::ring_W(3), 0.5, 10, "tiny ring")));
+  EXPECT_EQ(ok.evaluated, 11);
+  EXPECT_EQ(ok.violations, 0) << ok.worst.witness;
+  Eigen::MatrixXd Wrow(3, 3);  // row sums 1, column sums 1.3, 0.9, 0.8
+  Wrow << 0.6, 0.2, 0.2, 0.3, 0.4, 0.3, 0.4, 0.3, 0.3;
+  const auto bad = summarize(check_gt(gradient_tracking_run(m, Wrow, 0.5, 10, "row-stochastic W")));
+  EXPECT_GT(bad.violations, 9);
 }
 
 }  // namespace
