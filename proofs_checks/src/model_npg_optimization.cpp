@@ -7,16 +7,18 @@
 // As written, the two problems agree to second order iff KL(p_theta || p_{theta+delta}) ~ delta^T F delta.
 // Computed per point, for a random unit direction u (from the seed) and delta = s u:
 //   r_c(s) = KL(s) / (c s^2 u^T F u), KL exact (B9, tabular::trajectory_kl), for c = 1 (the paper's
-//   quadratic) and c = 1/2 (the second-order Taylor term), at s = 2e-3 and 1e-3; the limit is
-//   estimated by Richardson, r*(s) = 2 r(s) - r(2s), and compared with 1. The tolerance is the
-//   first-order variation |r(s) - r(2s)| (an upper bound of the O(s^2) remainder that Richardson
-//   leaves, for s this small) plus the rounding of KL (relative 8 S A H u (4 H s) / KL).
+//   quadratic) and c = 1/2 (the second-order Taylor term), at s = 1e-2, 2e-2, 4e-2; the limit is
+//   estimated by second-order Richardson, r** = (8 r(s) - 6 r(2s) + r(4s))/3 (removes the O(s) and
+//   O(s^2) terms), and compared with 1. The tolerance is |r(s) - r(2s)| + |r* - r**| (the sizes of the
+//   first- and second-order terms, r* = 2 r(s) - r(2s), which bound the O(s^3) remainder at this s)
+//   plus 5 times the rounding of KL (relative 8 H A u (1 + max|log pi|) / KL).
 // Range condition: ||F F^+ grad V - grad V|| with F F^+ = U_r U_r^T from the SVD (singular values
 // above d eps sigma_max), tolerance 16 d u ||grad V||. It holds for every softmax policy (grad V
 // and range(F) both lie in span{psi(s,a): (s,a) reachable}), so its negative control is a gradient
 // shifted by a null-space vector of F. What it cannot show: the quality of the quadratic model for
 // finite steps (only its limit).
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 
 #include "mdnpg/proofs_checks/model_checks.hpp"
@@ -62,20 +64,35 @@ std::vector<CheckResult> check_npg_optimization(const std::vector<ModelPoint>& p
       for (std::size_t k = 0; k < th.size(); ++k) th[k] += s * dir(static_cast<Eigen::Index>(k));
       return tabular::trajectory_kl(pt.mdp, pol, tabular::SoftmaxPolicy<double>(pt.param, th));
     };
-    const double s = 1e-3;
-    const double kl1 = kl_at(s), kl2 = kl_at(2 * s), kl10 = kl_at(10 * s), kl100 = kl_at(100 * s);
-    const double H = pt.mdp.horizon(), SA = static_cast<double>(pt.mdp.num_states() * pt.mdp.num_actions());
-    const double round_rel = 8 * SA * H * u * (4 * H * s) / std::max(kl1, std::numeric_limits<double>::min());
+    const double s = 1e-2;
+    const double kl1 = kl_at(s), kl2 = kl_at(2 * s), kl4 = kl_at(4 * s), kl10 = kl_at(10 * s), kl01 = kl_at(0.1 * s);
+    // Rounding of the exact KL: each term pi_p(a|s)(log pi_p - log pi_q) carries the rounding of the
+    // log-probabilities, u (1 + max |log pi|), not of the difference: absolute 8 H A u (1 + Lmax) in
+    // total (the weights d_h(s) pi(a|s) sum to H), relative to KL(s).
+    double Lmax = 0;
+    {
+      std::vector<double> lp(static_cast<std::size_t>(pt.mdp.num_actions()));
+      for (int st = 0; st < pt.mdp.num_states(); ++st) {
+        pol.log_probabilities(st, lp.data());
+        for (double x : lp) Lmax = std::max(Lmax, std::abs(x));
+      }
+    }
+    const double H = pt.mdp.horizon(), A = pt.mdp.num_actions();
+    const double round_rel = 8 * H * A * u * (1 + Lmax) / std::max(kl1, std::numeric_limits<double>::min());
     for (double c : {1.0, 0.5}) {
-      const double r1 = kl1 / (c * s * s * uFu), r2 = kl2 / (c * 4 * s * s * uFu);
-      const double rstar = 2 * r1 - r2;
+      const auto ratio = [&](double kl, double step) { return kl / (c * step * step * uFu); };
+      const double r1 = ratio(kl1, s), r2 = ratio(kl2, 2 * s), r4 = ratio(kl4, 4 * s);
+      // r(s) = r0 + c1 s + c2 s^2 + O(s^3): first-order Richardson 2 r(s) - r(2s) removes c1,
+      // second-order (8 r(s) - 6 r(2s) + r(4s))/3 removes c1 and c2.
+      const double rstar = 2 * r1 - r2, rstar2 = (8 * r1 - 6 * r2 + r4) / 3;
+      const double tol = std::abs(r1 - r2) + std::abs(rstar - rstar2) + 5 * round_rel;
       const std::string eq = c == 1.0 ? "lim_{s->0} KL(p_theta || p_{theta+s u}) / ((s u)^T F (s u)) = 1 (the paper's quadratic)"
                                       : "lim_{s->0} KL(p_theta || p_{theta+s u}) / ((1/2)(s u)^T F (s u)) = 1 (second-order Taylor)";
-      out.push_back(check_identity("npg optimization", eq, rstar, 1.0, std::abs(r1 - r2) + round_rel * 4,
+      out.push_back(check_identity("npg optimization", eq, rstar2, 1.0, tol,
                                    pt.where + "; u random unit (seed " + std::to_string(seed) + ", #" + std::to_string(idx - 1) +
-                                       "); ratio at s = 1e-1, 1e-2, 2e-3, 1e-3: " + format_value(kl100 / (c * 1e-2 * uFu)) + ", " +
-                                       format_value(kl10 / (c * 1e-4 * uFu)) + ", " + format_value(r2) + ", " + format_value(r1) +
-                                       "; u^T F u = " + format_value(uFu)));
+                                       "); ratio at s = 1e-1, 4e-2, 2e-2, 1e-2, 1e-3: " + format_value(ratio(kl10, 10 * s)) + ", " +
+                                       format_value(r4) + ", " + format_value(r2) + ", " + format_value(r1) + ", " +
+                                       format_value(ratio(kl01, 0.1 * s)) + "; u^T F u = " + format_value(uFu)));
     }
   }
   return out;
