@@ -8,6 +8,7 @@
 #include "mdnpg/proofs_checks/model_checks.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
 #include "mdnpg/tabular/environments.hpp"
+#include "mdnpg/tabular/environments.hpp"
 #include "mdnpg/tabular/random.hpp"
 #include "support/graphs.hpp"
 
@@ -63,6 +64,23 @@ TEST(ModelChecksTest, ImportantSamplingHoldsAndTheUnweightedEstimatorIsBiased) {
     EXPECT_EQ(bias.violations, 0);
     EXPECT_GT(bias.worst.rhs, 1e3 * bias.worst.lhs);  // the bias is far from rounding level
   }
+}
+
+TEST(ModelChecksTest, ImportantSamplingDynamicProgrammeRouteSeparatesWeightedAndUnweighted) {
+  // A Garnet too big to enumerate (S=6, A=3, H=8): the moment-DP route.
+  const auto mdp = tabular::garnet({.num_states = 6, .num_actions = 3, .branching = 3, .gamma = 0.9, .horizon = 8, .seed = 5});
+  ASSERT_GT(tabular::trajectory_count_bound(mdp), 200'000);
+  const auto param = tabular::SoftmaxParametrization::tabular(6, 3);
+  std::vector<double> a(18), b(18);
+  for (std::size_t k = 0; k < 18; ++k) {
+    a[k] = 0.1 * static_cast<double>(k % 5);
+    b[k] = a[k] + (k % 2 ? 0.3 : -0.2);
+  }
+  const auto res = check_important_sampling({{mdp, param, a, b, "garnet(6,3,3,H=8)"}}, 0.5, paper_log_weight());
+  const auto s = summarize(res);
+  EXPECT_EQ(s.evaluated, 4);
+  EXPECT_EQ(s.violations, 0) << s.worst.equation << " " << s.worst.witness;
+  EXPECT_GT(only(res, "||E_new[g(.|theta_old)]").worst.rhs, 1e-3);  // the unweighted DP mean is biased
 }
 
 TEST(ModelChecksTest, ImportantSamplingFailsWithTheSwappedRatio) {
