@@ -151,8 +151,9 @@ std::vector<CheckResult> check_discounted_fim(const std::vector<ModelPoint>& poi
                                  (Fd - factor * Fr).cwiseAbs().maxCoeff(), 0.0, tol * factor,
                                  pt.where + "; ||F_disc||_F / ||E_{d_rho}[psi psi^T]||_F = " + format_value(ratio) +
                                      ", 1/(1-gamma) = " + format_value(1 / (1 - g))));
-    // The Geo(1-gamma) mixture, where affordable (K^2/2 layers over nnz entries).
-    if (nnz * K * K / 2 > 5e7) continue;
+    // The Geo(1-gamma) mixture (once, with the as-written call), where affordable (K^2/2 layers
+    // over nnz entries).
+    if (corrected_factor || nnz * K * K / 2 > 5e7) continue;
     Eigen::MatrixXd Fg = Eigen::MatrixXd::Zero(Fd.rows(), Fd.cols());
     double pk = 1 - g;  // P(H = k) = (1-gamma) gamma^{k-1}, k >= 1
     for (int k = 1; k <= K; ++k, pk *= g)

@@ -136,7 +136,8 @@ Eigen::VectorXd stationary_distribution(const tabular::TabularMdp& mdp, const ta
 
 /// `eq discounted FIM`: F_disc = E[sum_h gamma^h psi psi^T] (as written) vs the Geo(1-gamma) mixture
 /// E_{H~Geo}[E[sum_{h<H} psi psi^T | H]] (support {1, 2, ...}) vs `factor` E_{s~d_rho}[psi psi^T].
-/// The paper's statement is factor = 1; the corrected one is factor = 1/(1-gamma).
+/// The paper's statement is factor = 1; the corrected one is factor = 1/(1-gamma). The Geo mixture
+/// is evaluated only in the as-written call (corrected_factor = false).
 std::vector<CheckResult> check_discounted_fim(const std::vector<ModelPoint>& points, bool corrected_factor);
 
 /// `lemma: FIM` / `eq: lemmafim`: the exact Fisher (B5) of `policy` over joint actions, restricted
