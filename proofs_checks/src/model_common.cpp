@@ -90,7 +90,8 @@ RunInstance tiny_run(std::uint64_t seed) {
   core::AgentModels m;
   for (int i = 0; i < 3; ++i) m.mdps.push_back(tiny_garnet(derive_seed(seed, 8000 + static_cast<std::uint64_t>(i))));
   m.parametrization = tabular::SoftmaxParametrization::tabular(3, 2);
-  // The 3-ring's (I + A)/3 is J/3 (rho = 0); its lazy variant (I + J/3)/2... here (2I + A)/4, rho = 1/4.
+  // On 3 agents the ring's (I + A)/3 is J/3 (rho = 0, no consensus error); the lazy ring (2I + A)/4
+  // has rho = 1/4.
   Eigen::MatrixXd W(3, 3);
   W << 0.5, 0.25, 0.25, 0.25, 0.5, 0.25, 0.25, 0.25, 0.5;
   core::MdnpgOptions o;

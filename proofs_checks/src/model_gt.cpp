@@ -7,7 +7,7 @@
 // preconditioner (which is eq. gt, with y^0 = 0 and grad V(theta^{-1}) := 0, so the claim extends
 // to t = 0): ybar^{t+1} from the run against the mean of grad V_i(theta_i^t) recomputed here from
 // the models (B4). Tolerance: (t + 1) mixings of 3-term sums, 4 n u (t + 1) max|y|, plus B4's
-// rounding 8 H (nnz + 8) u H (R + 0). It needs 1^T W = 1^T (column sums 1); the negative control is a
+// rounding 8 H (nnz + 8) u C with C = H^2 max|r| >= max |grad V| entries. It needs 1^T W = 1^T (column sums 1); the negative control is a
 // row-stochastic W whose column sums differ from 1. What it cannot show: the stochastic estimator
 // case (that is `average tracking`, ybar^{t+1} = vbar^t, in the consensus group).
 #include <algorithm>

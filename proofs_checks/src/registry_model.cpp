@@ -1,6 +1,7 @@
 // The model group: the modelling identities of Sections 1 and 2.1 (CHECKLIST §2), evaluated on
 // the suite runs' models at a few iterates theta_i^t and, where enumeration is needed, on tiny
-// models built here from ctx.seed (Garnet S=3, A=2, H=4: 3888 trajectories).
+// models built here from ctx.seed (Garnet S=3, A=2, branching 2, H=4: 768 trajectories of positive
+// probability).
 #include "mdnpg/proofs_checks/model_checks.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
 #include "mdnpg/tabular/environments.hpp"

@@ -50,12 +50,13 @@ std::vector<ModelPoint> run_points(const RunInstance& r, int max_iterates);
 /// (theta_i^t, theta_i^{t+1}) for every agent and up to `max_steps` steps spread over 0..T.
 std::vector<ModelPair> run_pairs(const RunInstance& r, int max_steps);
 /// Tiny models for enumeration (CHECKLIST B6): `count` Garnets (S=3, A=2, branching 2, H=4,
-/// gamma=0.9; 3888 trajectories) with a random theta each (entries N(0,1)), from `seed`.
+/// gamma=0.9; (SA)^H S = 3888 sequences, 768 of positive probability) with a random theta each
+/// (entries N(0,1)), from `seed`.
 std::vector<ModelPoint> tiny_points(std::uint64_t seed, int count);
 /// Pairs on the same tiny models: theta_new = theta_old + a random step of size `step`.
 std::vector<ModelPair> tiny_pairs(std::uint64_t seed, int count, double step);
-/// A real MDNPG run on tiny models (3 Garnets S=3, A=2, H=4 on a 3-agent ring W = (I + A)/3,
-/// eta = 0.5, beta = 0.3, T = 6): its trajectories can be enumerated.
+/// A real MDNPG run on tiny models (3 Garnets S=3, A=2, H=4 on the lazy 3-ring W = (2I + A)/4,
+/// eta = 0.5, beta = 0.3, b = 0.25, T = 6): its trajectories can be enumerated.
 RunInstance tiny_run(std::uint64_t seed);
 
 /// A trajectory visited by enumeration as a core::Trajectory (for the sampled estimators).
