@@ -1,0 +1,238 @@
+// The model group (model_checks.hpp) on fixed instances: each statement's verdict, and a
+// negative control (a corrupted estimator, a swapped ratio, a wrong Fisher, a non-product policy,
+// a row-stochastic-only W) that must make the check fail.
+#include <gtest/gtest.h>
+
+#include "mdnpg/core/estimators.hpp"
+#include "mdnpg/proofs_checks/checks.hpp"
+#include "mdnpg/proofs_checks/model_checks.hpp"
+#include "mdnpg/proofs_checks/suite.hpp"
+#include "mdnpg/tabular/environments.hpp"
+#include "mdnpg/tabular/environments.hpp"
+#include "mdnpg/tabular/random.hpp"
+#include "support/graphs.hpp"
+
+namespace mdnpg::proofs_checks {
+namespace {
+
+constexpr std::uint64_t kSeed = 11;
+
+CheckSummary only(const std::vector<CheckResult>& res, const std::string& equation_prefix) {
+  std::vector<CheckResult> sel;
+  for (const auto& r : res)
+    if (r.equation.rfind(equation_prefix, 0) == 0) sel.push_back(r);
+  return summarize(sel);
+}
+
+TEST(ModelChecksTest, Grad2HoldsByFourRoutes) {
+  const auto pts = tiny_points(kSeed, 3);
+  const auto res = check_grad2(pts, {0.0, -2.0, 10.0}, reinforce_estimator(), "eq: grad2");
+  const auto s = summarize(res);
+  EXPECT_EQ(s.violations, 0) << s.worst.equation << " " << s.worst.witness << " lhs " << s.worst.lhs << " tol " << s.worst.tolerance;
+  // every route was evaluated: FD per point, DP and enumeration per baseline
+  EXPECT_EQ(only(res, "grad V (B4) = central").evaluated, 3);
+  EXPECT_EQ(only(res, "E[g] (moment DP").evaluated, 9);
+  EXPECT_EQ(only(res, "E[g] (enumeration").evaluated, 9);
+}
+
+TEST(ModelChecksTest, Grad2FailsForCorruptedEstimators) {
+  const auto pts = tiny_points(kSeed, 2);
+  // The return without gamma^h (gamma = 0.9 on these models).
+  const GradientEstimator undiscounted = [](const core::Trajectory& tau, const tabular::SoftmaxPolicy<double>& p, double, double b) {
+    return core::reinforce_gradient(tau, p, 1.0, b);
+  };
+  // The score with the wrong sign.
+  const GradientEstimator flipped = [](const core::Trajectory& tau, const tabular::SoftmaxPolicy<double>& p, double g, double b) {
+    auto v = core::reinforce_gradient(tau, p, g, b);
+    for (auto& x : v) x = -x;
+    return v;
+  };
+  for (const auto& est : {undiscounted, flipped}) {
+    const auto s = only(check_grad2(pts, {0.0, 0.5}, est, "eq: grad2"), "E[g] (enumeration");
+    EXPECT_EQ(s.violations, s.evaluated);
+    EXPECT_GT(s.evaluated, 0);
+  }
+}
+
+TEST(ModelChecksTest, ImportantSamplingHoldsAndTheUnweightedEstimatorIsBiased) {
+  for (double step : {0.2, 2.0}) {
+    const auto res = check_important_sampling(tiny_pairs(kSeed, 3, step), 0.5, paper_log_weight());
+    const auto s = summarize(res);
+    EXPECT_EQ(s.violations, 0) << s.worst.equation << " " << s.worst.witness;
+    const auto bias = only(res, "||E_new[g(.|theta_old)]");
+    EXPECT_EQ(bias.evaluated, 3);
+    EXPECT_EQ(bias.violations, 0);
+    EXPECT_GT(bias.worst.rhs, 1e3 * bias.worst.lhs);  // the bias is far from rounding level
+  }
+}
+
+TEST(ModelChecksTest, ImportantSamplingDynamicProgrammeRouteSeparatesWeightedAndUnweighted) {
+  // A Garnet too big to enumerate (S=6, A=3, H=8): the moment-DP route.
+  const auto mdp = tabular::garnet({.num_states = 6, .num_actions = 3, .branching = 3, .gamma = 0.9, .horizon = 8, .seed = 5});
+  ASSERT_GT(tabular::trajectory_count_bound(mdp), 200'000);
+  const auto param = tabular::SoftmaxParametrization::tabular(6, 3);
+  std::vector<double> a(18), b(18);
+  for (std::size_t k = 0; k < 18; ++k) {
+    a[k] = 0.1 * static_cast<double>(k % 5);
+    b[k] = a[k] + (k % 2 ? 0.3 : -0.2);
+  }
+  const auto res = check_important_sampling({{mdp, param, a, b, "garnet(6,3,3,H=8)"}}, 0.5, paper_log_weight());
+  const auto s = summarize(res);
+  EXPECT_EQ(s.evaluated, 4);
+  EXPECT_EQ(s.violations, 0) << s.worst.equation << " " << s.worst.witness;
+  EXPECT_GT(only(res, "||E_new[g(.|theta_old)]").worst.rhs, 1e-3);  // the unweighted DP mean is biased
+}
+
+TEST(ModelChecksTest, ImportantSamplingFailsWithTheSwappedRatio) {
+  const auto res = check_important_sampling(tiny_pairs(kSeed, 3, 0.5), 0.5, swapped_log_weight());
+  EXPECT_EQ(only(res, "E_new[omega] = 1").violations, 3);
+  EXPECT_EQ(only(res, "E_new[omega g").violations, 3);
+  EXPECT_EQ(only(res, "Var(omega)").violations, 3);
+}
+
+TEST(ModelChecksTest, ImportantSamplingIsNotApplicableWithoutAStep) {
+  const auto res = check_important_sampling(tiny_pairs(kSeed, 1, 0.0), 0.0, paper_log_weight());
+  EXPECT_EQ(only(res, "||E_new[g(.|theta_old)]").worst.verdict, Verdict::NotApplicable);
+}
+
+TEST(ModelChecksTest, MomentumMeanRecursionHoldsAlongATinyRunAndFailsWithoutTheWeight) {
+  const auto r = tiny_run(kSeed);
+  const auto ok = summarize(check_momentum_mean(r, 6, paper_momentum_estimator()));
+  EXPECT_EQ(ok.evaluated, 18);  // 6 steps x 3 agents
+  EXPECT_EQ(ok.violations, 0) << ok.worst.witness << " lhs " << ok.worst.lhs << " tol " << ok.worst.tolerance;
+  const auto bad = summarize(check_momentum_mean(r, 6, unweighted_momentum_estimator()));
+  EXPECT_GT(bad.violations, 12);  // theta^{t+1} != theta^t at every step of this run
+}
+
+TEST(ModelChecksTest, NpgOptimizationQuadraticIsOffByOneHalf) {
+  const auto res = check_npg_optimization(tiny_points(kSeed, 3), trajectory_fisher(), kSeed);
+  const auto paper = only(res, "lim_{s->0} KL(p_theta || p_{theta+s u}) / ((s u)");
+  const auto taylor = only(res, "lim_{s->0} KL(p_theta || p_{theta+s u}) / ((1/2)");
+  EXPECT_EQ(paper.evaluated, 3);
+  EXPECT_EQ(paper.violations, 3);  // the finding: KL ~ (1/2) delta^T F delta, not delta^T F delta
+  EXPECT_NEAR(paper.worst.lhs, 0.5, 1e-5);
+  EXPECT_EQ(taylor.violations, 0) << taylor.worst.witness;
+  // negative control: the discounted Fisher in place of the trajectory one
+  const auto wrong = only(check_npg_optimization(tiny_points(kSeed, 3), discounted_fisher(), kSeed), "lim_{s->0} KL(p_theta || p_{theta+s u}) / ((1/2)");
+  EXPECT_EQ(wrong.violations, 3);
+}
+
+TEST(ModelChecksTest, NpgRangeConditionHoldsAndFailsOffTheRange) {
+  const auto pts = tiny_points(kSeed, 3);
+  EXPECT_EQ(summarize(check_npg_range(pts, nullptr)).violations, 0);
+  // e_{s=0} (x) 1_A is in the null space of the tabular Fisher (softmax shift invariance).
+  const auto shift = [](const ModelPoint& p) {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p.theta.size()));
+    v.head(p.mdp.num_actions()).setConstant(0.1);
+    return v;
+  };
+  EXPECT_EQ(summarize(check_npg_range(pts, shift)).violations, 3);
+}
+
+tabular::CollaborativeModel tiny_coop_model() {
+  tabular::CoopNavOptions c;
+  c.rows = 1;
+  c.cols = 2;
+  c.num_agents = 2;
+  c.horizon = 2;
+  c.seed = kSeed;
+  return tabular::cooperative_navigation(c);
+}
+
+ModelPoint tiny_coop_point(const tabular::CollaborativeModel& cm) {
+  Rng rng(kSeed);
+  std::vector<double> th(static_cast<std::size_t>(cm.parametrization()->num_params()));
+  for (auto& x : th) x = rng.normal();
+  return {cm.agent(0), cm.parametrization(), th, "tiny coop"};
+}
+
+TEST(ModelChecksTest, Fim2CrossTermsVanishButNotWithTheReturnInside) {
+  const auto cm = tiny_coop_model();
+  auto pts = tiny_points(kSeed, 3);
+  pts.push_back(tiny_coop_point(cm));
+  const auto ok = summarize(check_fim_2(pts, false));
+  EXPECT_EQ(ok.evaluated, 8);  // two identities per point
+  EXPECT_EQ(ok.violations, 0) << ok.worst.witness;
+  const auto bad = summarize(check_fim_2(pts, true));
+  EXPECT_EQ(bad.evaluated, 4);
+  EXPECT_EQ(bad.violations, 4);
+}
+
+TEST(ModelChecksTest, FimLimitIsTheStationaryFisherAndNotTheInitialOne) {
+  const auto pts = tiny_points(kSeed, 3);
+  const auto ok = summarize(check_fim_limit(pts, nullptr));
+  EXPECT_EQ(ok.evaluated, 3);
+  EXPECT_EQ(ok.violations, 0) << ok.worst.witness;
+  EXPECT_EQ(ok.worst.verdict, Verdict::Holds);
+  // negative control: rho0 in place of d^pi
+  const auto rho0 = [](const ModelPoint& p) {
+    const auto& r = p.mdp.initial_distribution();
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(r.data(), static_cast<Eigen::Index>(r.size())));
+  };
+  EXPECT_EQ(summarize(check_fim_limit(pts, rho0)).violations, 3);
+}
+
+TEST(ModelChecksTest, StationaryDistributionIsInvariant) {
+  for (const auto& p : tiny_points(kSeed, 2)) {
+    const auto pol = p.policy();
+    const auto d = stationary_distribution(p.mdp, pol);
+    ASSERT_EQ(d.size(), 3);
+    // one step of P_pi from d: d_1 of the model started at d
+    std::vector<double> next(3, 0.0);
+    std::vector<double> pi(2);
+    for (int s = 0; s < 3; ++s) {
+      pol.probabilities(s, pi.data());
+      for (int a = 0; a < 2; ++a)
+        for (auto k = p.mdp.row_begin(s, a); k < p.mdp.row_end(s, a); ++k) next[static_cast<std::size_t>(p.mdp.next_state(k))] += d(s) * pi[static_cast<std::size_t>(a)] * p.mdp.probability(k);
+    }
+    for (int s = 0; s < 3; ++s) EXPECT_NEAR(next[static_cast<std::size_t>(s)], d(s), 1e-14);
+    EXPECT_NEAR(d.sum(), 1.0, 1e-15);
+  }
+}
+
+TEST(ModelChecksTest, DiscountedFimAsWrittenIsOffByOneOverOneMinusGamma) {
+  const auto pts = tiny_points(kSeed, 3);
+  const auto paper = check_discounted_fim(pts, false);
+  const auto d_rho = only(paper, "E[sum_h gamma^h psi psi^T] = E_{s~d_rho}");
+  EXPECT_EQ(d_rho.evaluated, 3);
+  EXPECT_EQ(d_rho.violations, 3);  // the finding
+  EXPECT_NE(d_rho.worst.witness.find("= 10.0000000000000"), std::string::npos) << d_rho.worst.witness;  // ratio 1/(1-0.9)
+  const auto geo = only(paper, "E[sum_h gamma^h psi psi^T] = E_{H~Geo");
+  EXPECT_EQ(geo.evaluated, 3);
+  EXPECT_EQ(geo.violations, 0) << geo.worst.witness;
+  const auto corrected = summarize(check_discounted_fim(pts, true));
+  EXPECT_EQ(corrected.violations, 0) << corrected.worst.witness;
+}
+
+TEST(ModelChecksTest, LemmaFimBlockDiagonalForTheProductPolicyOnly) {
+  const auto cm = tiny_coop_model();
+  const auto p = tiny_coop_point(cm);
+  const auto ok = summarize(check_lemma_fim(p, p.param->agent_blocks(), p.param->action_sizes()));
+  EXPECT_EQ(ok.evaluated, 2);
+  EXPECT_EQ(ok.violations, 0) << ok.worst.witness;
+  // negative control: the same per-agent coordinates with an interaction term
+  const auto q = coupled_joint_softmax(cm.agent(0), cm.action_sizes(), p.theta, 1.5);
+  const auto res = check_lemma_fim(q, p.param->agent_blocks(), cm.action_sizes());
+  EXPECT_EQ(only(res, "F_i(theta_i) is block diagonal").violations, 1);
+  EXPECT_GT(only(res, "F_i(theta_i) is block diagonal").worst.lhs, 1e-3);
+  EXPECT_EQ(only(res, "diagonal blocks").violations, 0);  // the marginal formula still holds
+  // with c = 0 the coupled softmax is the product policy again
+  const auto q0 = coupled_joint_softmax(cm.agent(0), cm.action_sizes(), p.theta, 0.0);
+  EXPECT_EQ(summarize(check_lemma_fim(q0, p.param->agent_blocks(), cm.action_sizes())).violations, 0);
+}
+
+TEST(ModelChecksTest, GradientTrackingAverageConsensusNeedsColumnStochasticW) {
+  core::AgentModels m;
+  for (const auto& p : tiny_points(kSeed, 3)) m.mdps.push_back(p.mdp);
+  m.parametrization = tabular::SoftmaxParametrization::tabular(3, 2);
+  const auto ok = summarize(check_gt(gradient_tracking_run(m, test::ring_W(3), 0.5, 10, "tiny ring")));
+  EXPECT_EQ(ok.evaluated, 11);
+  EXPECT_EQ(ok.violations, 0) << ok.worst.witness;
+  Eigen::MatrixXd Wrow(3, 3);  // row sums 1, column sums 1.3, 0.9, 0.8
+  Wrow << 0.6, 0.2, 0.2, 0.3, 0.4, 0.3, 0.4, 0.3, 0.3;
+  const auto bad = summarize(check_gt(gradient_tracking_run(m, Wrow, 0.5, 10, "row-stochastic W")));
+  EXPECT_GT(bad.violations, 9);
+}
+
+}  // namespace
+}  // namespace mdnpg::proofs_checks
