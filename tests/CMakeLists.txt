@@ -32,4 +32,9 @@ if(CHECK_TESTS)
   mdnpg_add_test(check_tests SOURCES ${CHECK_TESTS} DEPS mdnpg::proofs_checks LABELS unit)
 endif()
 
+file(GLOB REPORT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reports/*_test.cpp)
+if(REPORT_TESTS)
+  mdnpg_add_test(report_tests SOURCES ${REPORT_TESTS} DEPS mdnpg::reports mdnpg::verify LABELS unit)
+endif()
+
 add_subdirectory(cli)

@@ -8,9 +8,9 @@ namespace mdnpg::reports {
 
 /// HTML text and attribute values: & < > " ' become entities; control bytes are dropped.
 std::string escape_html(const std::string& s);
-/// A gnuplot string literal body for use inside single quotes: ' doubles, control bytes and
-/// backslashes are dropped or spelled out, and enhanced-text markup (^ _ @ & ~ { }) is escaped
-/// so a title shows literally.
+/// A gnuplot string literal body for use inside single quotes: ' doubles, control bytes are
+/// dropped, and a backslash precedes a backslash and enhanced-text markup (^ _ @ & ~ { }) so a title
+/// shows literally (in single quotes one backslash does this).
 std::string escape_gnuplot(const std::string& s);
 /// Markdown inline text: characters with meaning ( \ ` * _ { } [ ] ( ) # + - ! | < > ) are
 /// backslash-escaped.

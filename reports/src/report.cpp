@@ -1,0 +1,649 @@
+#include "mdnpg/reports/report.hpp"
+
+#include <algorithm>
+#include <array>
+#include <boost/math/distributions/students_t.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "mdnpg/reports/escape.hpp"
+
+namespace mdnpg::reports {
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+/// Message text: non-printable bytes become '?', at most 80 characters (values come from files).
+std::string shown(const std::string& s) {
+  std::string o;
+  for (unsigned char c : s) {
+    if (o.size() >= 80) {
+      o += "...";
+      break;
+    }
+    o.push_back(c >= 0x20 && c < 0x7f ? static_cast<char>(c) : '?');
+  }
+  return o;
+}
+}  // namespace
+
+ReportInputError::ReportInputError(std::string file, std::string field, std::string value, std::string constraint)
+    : std::invalid_argument(shown(file) + ": " + field + " = " + shown(value) + ": violated constraint: " + constraint),
+      file_(std::move(file)), field_(std::move(field)), value_(std::move(value)), constraint_(std::move(constraint)) {}
+
+std::string base64(const std::string& bytes) {
+  static const char* tab = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string o;
+  o.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t k = 0;
+  for (; k + 2 < bytes.size(); k += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[k]) << 16) | (static_cast<unsigned char>(bytes[k + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[k + 2]);
+    o += {tab[v >> 18], tab[(v >> 12) & 63], tab[(v >> 6) & 63], tab[v & 63]};
+  }
+  if (k + 1 == bytes.size()) {
+    const unsigned v = static_cast<unsigned char>(bytes[k]) << 16;
+    o += {tab[v >> 18], tab[(v >> 12) & 63], '=', '='};
+  } else if (k + 2 == bytes.size()) {
+    const unsigned v = (static_cast<unsigned char>(bytes[k]) << 16) | (static_cast<unsigned char>(bytes[k + 1]) << 8);
+    o += {tab[v >> 18], tab[(v >> 12) & 63], tab[(v >> 6) & 63], '='};
+  }
+  return o;
+}
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// Field access with errors naming the file and the JSON pointer.
+struct Reader {
+  std::string file;
+  [[noreturn]] void fail(const std::string& path, const json& v, const std::string& constraint) const {
+    throw ReportInputError(file, path.empty() ? "/" : path, v.dump(), constraint);
+  }
+  const json& at(const json& obj, const std::string& path, const char* key) const {
+    if (!obj.is_object()) fail(path, obj, "an object");
+    if (!obj.contains(key)) fail(path + "/" + key, json(nullptr), "present");
+    return obj.at(key);
+  }
+  std::string str(const json& obj, const std::string& path, const char* key, bool required = true) const {
+    if (!required && (!obj.is_object() || !obj.contains(key))) return "";
+    const auto& v = at(obj, path, key);
+    if (!v.is_string()) fail(path + "/" + key, v, "a string");
+    return v.get<std::string>();
+  }
+  bool boolean(const json& obj, const std::string& path, const char* key) const {
+    if (!obj.contains(key)) return false;
+    const auto& v = obj.at(key);
+    if (!v.is_boolean()) fail(path + "/" + key, v, "true or false");
+    return v.get<bool>();
+  }
+  double number(const json& v, const std::string& path) const {
+    if (v.is_null()) return kNaN;
+    if (!v.is_number()) fail(path, v, "a number or null");
+    return v.get<double>();
+  }
+  std::vector<double> numbers(const json& obj, const std::string& path, const char* key) const {
+    const auto& v = at(obj, path, key);
+    if (!v.is_array()) fail(path + "/" + key, v, "an array of numbers");
+    std::vector<double> o;
+    for (std::size_t k = 0; k < v.size(); ++k) o.push_back(number(v[k], path + "/" + key + "/" + std::to_string(k)));
+    return o;
+  }
+};
+
+json parse_file(const fs::path& p, const std::string& name) {
+  std::ifstream f(p, std::ios::binary);
+  if (!f) throw ReportInputError(name, "file", p.string(), "readable");
+  try {
+    return json::parse(f);
+  } catch (const json::parse_error& e) {
+    throw ReportInputError(name, "JSON", e.what(), "valid JSON");
+  }
+}
+
+std::string fmt(double x, int digits = 4) {
+  if (!std::isfinite(x)) return "n/a";
+  std::ostringstream os;
+  os << std::setprecision(digits) << x;
+  return os.str();
+}
+
+std::string cell_text(const json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number()) return fmt(v.get<double>(), 6);
+  if (v.is_null()) return "";
+  return v.dump();
+}
+
+Block heading(const std::string& t) {
+  Block b;
+  b.kind = Block::Kind::Heading;
+  b.text = t;
+  return b;
+}
+Block paragraph(const std::string& t) {
+  Block b;
+  b.kind = Block::Kind::Paragraph;
+  b.text = t;
+  return b;
+}
+
+// --- rate.json --------------------------------------------------------------------------------
+
+struct RateCellIn {
+  std::string algorithm, topology;
+  int n = 0, T = 0, seed = 0;
+  double measured = 0;
+};
+struct RateFitIn {
+  std::string algorithm, topology, kind, verdict;
+  int fixed = 0, seeds = 0;
+  double slope = 0, intercept = 0, lo = 0, hi = 0;
+};
+
+/// Geometric mean over seeds and the 95% Student-t interval of the mean log (the scale the fits use).
+void log_mean_ci(const std::vector<double>& ys, double* mean, double* lo, double* hi) {
+  const auto S = static_cast<double>(ys.size());
+  double m = 0;
+  for (double y : ys) m += std::log(y) / S;
+  double var = 0;
+  for (double y : ys) var += (std::log(y) - m) * (std::log(y) - m);
+  *mean = std::exp(m);
+  if (ys.size() < 2) {
+    *lo = *hi = *mean;
+    return;
+  }
+  var /= S - 1;
+  const boost::math::students_t dist(S - 1);
+  const double h = boost::math::quantile(boost::math::complement(dist, 0.025)) * std::sqrt(var / S);
+  *lo = std::exp(m - h);
+  *hi = std::exp(m + h);
+}
+
+void rate_blocks(const json& j, const std::string& file, std::vector<Block>& blocks) {
+  const Reader r{file};
+  if (r.str(j, "", "kind") != "rate-study") r.fail("/kind", j.at("kind"), "\"rate-study\"");
+  const auto& study = r.at(j, "", "study");
+  std::vector<RateCellIn> cells;
+  const auto& jc = r.at(j, "", "cells");
+  if (!jc.is_array()) r.fail("/cells", jc, "an array");
+  for (std::size_t k = 0; k < jc.size(); ++k) {
+    const std::string p = "/cells/" + std::to_string(k);
+    RateCellIn c;
+    c.algorithm = r.str(jc[k], p, "algorithm");
+    c.topology = r.str(jc[k], p, "topology");
+    c.n = static_cast<int>(r.number(r.at(jc[k], p, "agents"), p + "/agents"));
+    c.T = static_cast<int>(r.number(r.at(jc[k], p, "iterations"), p + "/iterations"));
+    c.seed = static_cast<int>(r.number(r.at(jc[k], p, "seed_index"), p + "/seed_index"));
+    c.measured = r.number(r.at(jc[k], p, "measured"), p + "/measured");
+    if (!(c.n >= 1 && c.T >= 1)) r.fail(p, jc[k], "agents >= 1 and iterations >= 1");
+    cells.push_back(c);
+  }
+  std::vector<RateFitIn> fits;
+  const auto& jf = r.at(j, "", "fits");
+  if (!jf.is_array()) r.fail("/fits", jf, "an array");
+  for (std::size_t k = 0; k < jf.size(); ++k) {
+    const std::string p = "/fits/" + std::to_string(k);
+    RateFitIn f;
+    f.algorithm = r.str(jf[k], p, "algorithm");
+    f.topology = r.str(jf[k], p, "topology");
+    f.kind = r.str(jf[k], p, "kind");
+    f.verdict = r.str(jf[k], p, "verdict");
+    f.fixed = static_cast<int>(r.number(r.at(jf[k], p, "fixed"), p + "/fixed"));
+    f.seeds = static_cast<int>(r.number(r.at(jf[k], p, "seeds"), p + "/seeds"));
+    f.slope = r.number(r.at(jf[k], p, "slope"), p + "/slope");
+    f.intercept = r.number(r.at(jf[k], p, "intercept"), p + "/intercept");
+    f.lo = r.number(r.at(jf[k], p, "ci_low"), p + "/ci_low");
+    f.hi = r.number(r.at(jf[k], p, "ci_high"), p + "/ci_high");
+    fits.push_back(f);
+  }
+  const double claimed = -2.0 / 3.0;
+  blocks.push_back(heading("Rate study (CHECKLIST 10.5, Corollary corollary)"));
+  blocks.push_back(paragraph(
+      "Measured quantity: " + r.str(study, "/study", "measured", false) + ". Schedule: " + r.str(study, "/study", "schedule", false) +
+      ". Points: geometric mean over seeds with the 95% Student-t interval of the mean log; lines: the least-squares "
+      "fits (mean over seeds of the per-seed log-log slopes); dashed: the claimed (nT)^(-2/3). A heuristic scaling "
+      "experiment, not a test of the Corollary (which needs T > 2e9 n^2)."));
+  std::vector<std::string> topologies, algorithms;
+  for (const auto& c : cells) {
+    if (c.topology != "single" && std::find(topologies.begin(), topologies.end(), c.topology) == topologies.end())
+      topologies.push_back(c.topology);
+    if (std::find(algorithms.begin(), algorithms.end(), c.algorithm) == algorithms.end()) algorithms.push_back(c.algorithm);
+  }
+  if (topologies.empty()) topologies.push_back("single");
+  // Points of (algorithm, topology) grouped by (n, T).
+  const auto groups = [&](const std::string& a, const std::string& t) {
+    std::map<std::pair<int, int>, std::vector<double>> g;
+    for (const auto& c : cells)
+      if (c.algorithm == a && (c.topology == t || c.topology == "single") && c.measured > 0) g[{c.n, c.T}].push_back(c.measured);
+    return g;
+  };
+  const auto find_fit = [&](const std::string& a, const std::string& t, const std::string& kind, int fixed) -> const RateFitIn* {
+    for (const auto& f : fits)
+      if (f.algorithm == a && f.topology == t && f.kind == kind && (kind == "nT" || f.fixed == fixed)) return &f;
+    return nullptr;
+  };
+  int maxT = 0;
+  for (const auto& c : cells) maxT = std::max(maxT, c.T);
+  for (const auto& t : topologies) {
+    // The rate plot: measured vs nT.
+    Figure fig;
+    fig.name = file_stem("rate_" + t);
+    fig.title = "E||grad V(theta_out)||^2 vs nT (" + t + ")";
+    fig.x_label = "nT";
+    fig.y_label = "E||grad V(theta_out)||^2";
+    fig.log_x = fig.log_y = true;
+    double x0 = 0, y0 = 0, xmax = 0;
+    int colour = 0;
+    for (const auto& a : algorithms) {
+      ++colour;
+      Series pts;
+      pts.name = a;
+      pts.color = colour;
+      pts.style = SeriesStyle::ErrorBars;
+      std::vector<std::pair<double, std::array<double, 3>>> rows;
+      for (const auto& [key, ys] : groups(a, t)) {
+        double m, lo, hi;
+        log_mean_ci(ys, &m, &lo, &hi);
+        rows.push_back({static_cast<double>(key.first) * key.second, {m, lo, hi}});
+      }
+      std::sort(rows.begin(), rows.end());
+      for (const auto& [x, v] : rows) {
+        pts.x.push_back(x);
+        pts.y.push_back(v[0]);
+        pts.lo.push_back(v[1]);
+        pts.hi.push_back(v[2]);
+      }
+      if (pts.x.empty()) continue;
+      fig.series.push_back(pts);
+      if (const auto* f = find_fit(a, t, "nT", 0); f && std::isfinite(f->slope)) {
+        Series line;
+        line.name = a + " fit: slope " + fmt(f->slope, 3) + " [" + fmt(f->lo, 3) + ", " + fmt(f->hi, 3) + "]";
+        line.style = SeriesStyle::Lines;
+        line.color = colour;
+        for (double x : {pts.x.front(), pts.x.back()}) {
+          line.x.push_back(x);
+          line.y.push_back(std::exp(f->intercept) * std::pow(x, f->slope));
+        }
+        if (x0 == 0) {
+          x0 = line.x.front();
+          y0 = line.y.front();
+        }
+        fig.series.push_back(line);
+      }
+      xmax = std::max(xmax, pts.x.back());
+      if (x0 == 0) {
+        x0 = pts.x.front();
+        y0 = pts.y.front();
+      }
+    }
+    if (fig.series.empty()) continue;
+    Series ref;
+    ref.name = "claimed (nT)^(-2/3)";
+    ref.style = SeriesStyle::Lines;
+    ref.dashed = true;
+    ref.color = 8;  // black-ish, apart from the algorithms' colours
+    ref.x = {x0, xmax};
+    ref.y = {y0, y0 * std::pow(xmax / x0, claimed)};
+    fig.series.push_back(ref);
+    Block b;
+    b.kind = Block::Kind::Figure;
+    b.figure = fig;
+    b.text = "Rate plot, topology " + t + ": the measured quantity against nT (log-log); slopes <= -2/3 are consistent with the claim.";
+    blocks.push_back(b);
+    // The speedup plot: measured vs n at the largest T.
+    Figure sp;
+    sp.name = file_stem("speedup_" + t);
+    sp.title = "E||grad V(theta_out)||^2 vs n at T = " + std::to_string(maxT) + " (" + t + ")";
+    sp.x_label = "n (agents)";
+    sp.y_label = fig.y_label;
+    sp.log_x = sp.log_y = true;
+    double sx0 = 0, sy0 = 0, sxmax = 0;
+    int scolour = 0;
+    for (const auto& a : algorithms) {
+      ++scolour;
+      Series pts;
+      pts.name = a;
+      pts.color = scolour;
+      pts.style = SeriesStyle::ErrorBars;
+      for (const auto& [key, ys] : groups(a, t)) {
+        if (key.second != maxT) continue;
+        double m, lo, hi;
+        log_mean_ci(ys, &m, &lo, &hi);
+        pts.x.push_back(key.first);
+        pts.y.push_back(m);
+        pts.lo.push_back(lo);
+        pts.hi.push_back(hi);
+      }
+      if (pts.x.empty()) continue;
+      sp.series.push_back(pts);
+      if (sx0 == 0) {
+        sx0 = pts.x.front();
+        sy0 = pts.y.front();
+      }
+      sxmax = std::max(sxmax, pts.x.back());
+      if (const auto* f = find_fit(a, t, "n", maxT); f && std::isfinite(f->slope)) {
+        Series line;
+        line.name = a + " fit: slope " + fmt(f->slope, 3) + " [" + fmt(f->lo, 3) + ", " + fmt(f->hi, 3) + "]";
+        line.style = SeriesStyle::Lines;
+        line.color = scolour;
+        for (double x : {pts.x.front(), pts.x.back()}) {
+          line.x.push_back(x);
+          line.y.push_back(std::exp(f->intercept) * std::pow(x, f->slope));
+        }
+        sp.series.push_back(line);
+      }
+    }
+    if (sxmax > sx0) {
+      Series sref;
+      sref.name = "linear speedup n^(-2/3)";
+      sref.style = SeriesStyle::Lines;
+      sref.dashed = true;
+      sref.color = 8;
+      sref.x = {sx0, sxmax};
+      sref.y = {sy0, sy0 * std::pow(sxmax / sx0, claimed)};
+      sp.series.push_back(sref);
+      Block s;
+      s.kind = Block::Kind::Figure;
+      s.figure = sp;
+      s.text = "Speedup plot, topology " + t + ": the measured quantity against n at the largest T; the claim is a decay like n^(-2/3).";
+      blocks.push_back(s);
+    }
+  }
+  Block tb;
+  tb.kind = Block::Kind::Table;
+  tb.table.id = "rate_fits";
+  tb.table.title = "Log-log slopes (95% Student-t CI over seeds) against the claimed -2/3 (a bound)";
+  tb.table.columns = {"algorithm", "topology", "slope in", "slope", "95% CI", "seeds", "verdict"};
+  for (const auto& f : fits)
+    tb.table.rows.push_back({f.algorithm, f.topology,
+                             f.kind == "nT" ? "nT" : f.kind == "T" ? "T at n = " + std::to_string(f.fixed) : "n at T = " + std::to_string(f.fixed),
+                             fmt(f.slope), "[" + fmt(f.lo) + ", " + fmt(f.hi) + "]", std::to_string(f.seeds), f.verdict});
+  blocks.push_back(tb);
+}
+
+// --- check.json -------------------------------------------------------------------------------
+
+void check_blocks(const json& j, const std::string& file, std::vector<Block>& blocks) {
+  const Reader r{file};
+  const auto& st = r.at(j, "", "statements");
+  if (!st.is_array()) r.fail("/statements", st, "an array");
+  blocks.push_back(heading("Checks of the paper's statements (mdnpg check)"));
+  Block tb;
+  tb.kind = Block::Kind::Table;
+  tb.table.id = "checks";
+  tb.table.title = "Statements: verdict, worst ratio lhs/rhs and the witness of the worst case";
+  tb.table.columns = {"label", "kind", "verdict", "worst ratio", "witness", "reference"};
+  std::map<std::string, int> counts;
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    const std::string p = "/statements/" + std::to_string(k);
+    const auto& s = st[k];
+    const std::string verdict = r.str(s, p, "verdict");
+    ++counts[verdict];
+    std::string witness;
+    if (s.contains("worst") && s.at("worst").is_object()) witness = r.str(s.at("worst"), p + "/worst", "witness", false);
+    if (s.contains("error")) witness = "error: " + cell_text(s.at("error"));
+    const double ratio = s.contains("worst_ratio") ? r.number(s.at("worst_ratio"), p + "/worst_ratio") : kNaN;
+    tb.table.rows.push_back({r.str(s, p, "label"), r.str(s, p, "kind", false), verdict, fmt(ratio), witness, r.str(s, p, "reference", false)});
+  }
+  std::string summary = std::to_string(st.size()) + " statements:";
+  for (const auto& [v, c] : counts) summary += " " + std::to_string(c) + " " + v + ";";
+  blocks.push_back(paragraph(summary));
+  blocks.push_back(tb);
+}
+
+// --- experiments/*.json -----------------------------------------------------------------------
+
+void experiment_block(const json& j, const std::string& file, const std::string& path, std::set<std::string>& names,
+                      std::vector<Block>& blocks) {
+  const Reader r{file};
+  const std::string kind = r.str(j, path, "kind");
+  const std::string id = r.str(j, path, "id");
+  std::string stem = file_stem("exp_" + id);
+  for (int k = 2; names.count(stem) > 0; ++k) stem = file_stem("exp_" + id).substr(0, 58) + "_" + std::to_string(k);
+  names.insert(stem);
+  Block b;
+  if (kind == "figure") {
+    Figure& f = b.figure;
+    f.name = stem;
+    f.title = r.str(j, path, "title", false);
+    f.x_label = r.str(j, path, "x_label", false);
+    f.y_label = r.str(j, path, "y_label", false);
+    f.log_x = r.boolean(j, path, "log_x");
+    f.log_y = r.boolean(j, path, "log_y");
+    const auto& ser = r.at(j, path, "series");
+    if (!ser.is_array() || ser.empty()) r.fail(path + "/series", ser, "a non-empty array");
+    for (std::size_t k = 0; k < ser.size(); ++k) {
+      const std::string p = path + "/series/" + std::to_string(k);
+      Series s;
+      s.name = r.str(ser[k], p, "name");
+      s.x = r.numbers(ser[k], p, "x");
+      s.y = r.numbers(ser[k], p, "mean");
+      const bool has_lo = ser[k].contains("lo"), has_hi = ser[k].contains("hi");
+      if (has_lo != has_hi) r.fail(p, ser[k], "both lo and hi, or neither");
+      if (has_lo) {
+        s.lo = r.numbers(ser[k], p, "lo");
+        s.hi = r.numbers(ser[k], p, "hi");
+      }
+      s.style = has_lo ? SeriesStyle::Band : SeriesStyle::LinesPoints;
+      if (s.x.empty() || s.y.size() != s.x.size() || (has_lo && (s.lo.size() != s.x.size() || s.hi.size() != s.x.size())))
+        r.fail(p, json(s.x.size()), "x, mean (and lo, hi) non-empty and of equal length");
+      for (std::size_t q = 0; q < s.x.size(); ++q) {
+        if (f.log_x && !(s.x[q] > 0)) r.fail(p + "/x/" + std::to_string(q), json(s.x[q]), "> 0 on a log x axis");
+        if (f.log_y && !(s.y[q] > 0) && !std::isnan(s.y[q])) r.fail(p + "/mean/" + std::to_string(q), json(s.y[q]), "> 0 on a log y axis");
+      }
+      f.series.push_back(s);
+    }
+    b.kind = Block::Kind::Figure;
+    b.text = f.title;
+  } else if (kind == "table") {
+    Table& t = b.table;
+    t.id = id;
+    t.title = r.str(j, path, "title", false);
+    const auto& cols = r.at(j, path, "columns");
+    if (!cols.is_array() || cols.empty()) r.fail(path + "/columns", cols, "a non-empty array of strings");
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+      if (!cols[k].is_string()) r.fail(path + "/columns/" + std::to_string(k), cols[k], "a string");
+      t.columns.push_back(cols[k].get<std::string>());
+    }
+    const auto& rows = r.at(j, path, "rows");
+    if (!rows.is_array()) r.fail(path + "/rows", rows, "an array of rows");
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      if (!rows[k].is_array() || rows[k].size() != cols.size())
+        r.fail(path + "/rows/" + std::to_string(k), rows[k], "an array with one cell per column");
+      std::vector<std::string> row;
+      for (const auto& c : rows[k]) {
+        if (c.is_object() || c.is_array()) r.fail(path + "/rows/" + std::to_string(k), c, "cells are strings, numbers, booleans or null");
+        row.push_back(cell_text(c));
+      }
+      t.rows.push_back(row);
+    }
+    b.kind = Block::Kind::Table;
+  } else if (kind == "heatmap") {
+    Heatmap& h = b.heatmap;
+    h.name = stem;
+    h.title = r.str(j, path, "title", false);
+    h.x_label = r.str(j, path, "x_label", false);
+    h.y_label = r.str(j, path, "y_label", false);
+    const auto& m = r.at(j, path, "matrix");
+    if (!m.is_array() || m.empty()) r.fail(path + "/matrix", m, "a non-empty array of rows");
+    for (std::size_t k = 0; k < m.size(); ++k) {
+      const std::string p = path + "/matrix/" + std::to_string(k);
+      if (!m[k].is_array() || m[k].empty() || m[k].size() != m[0].size()) r.fail(p, m[k], "rows of equal, non-zero length");
+      std::vector<double> row;
+      for (std::size_t c = 0; c < m[k].size(); ++c) row.push_back(r.number(m[k][c], p + "/" + std::to_string(c)));
+      h.matrix.push_back(row);
+    }
+    b.kind = Block::Kind::Heatmap;
+    b.text = h.title;
+  } else {
+    r.fail(path + "/kind", j.at("kind"), "\"figure\", \"table\" or \"heatmap\"");
+  }
+  blocks.push_back(b);
+}
+}  // namespace
+
+ReportData load_report(const std::string& in_dir) {
+  ReportData d;
+  d.in_dir = in_dir;
+  if (!fs::is_directory(in_dir)) throw ReportInputError(in_dir, "--in", in_dir, "an existing folder");
+  const fs::path dir(in_dir);
+  if (fs::exists(dir / "rate.json")) {
+    rate_blocks(parse_file(dir / "rate.json", "rate.json"), "rate.json", d.blocks);
+    d.inputs.push_back("rate.json");
+  }
+  if (fs::exists(dir / "check.json")) {
+    check_blocks(parse_file(dir / "check.json", "check.json"), "check.json", d.blocks);
+    d.inputs.push_back("check.json");
+  }
+  if (fs::is_directory(dir / "experiments")) {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(dir / "experiments"))
+      if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    if (!files.empty()) d.blocks.push_back(heading("Experiments"));
+    std::set<std::string> names;
+    for (const auto& p : files) {
+      const std::string name = "experiments/" + p.filename().string();
+      const json j = parse_file(p, name);
+      if (j.is_array()) {
+        for (std::size_t k = 0; k < j.size(); ++k) experiment_block(j[k], name, "/" + std::to_string(k), names, d.blocks);
+      } else {
+        experiment_block(j, name, "", names, d.blocks);
+      }
+      d.inputs.push_back(name);
+    }
+  }
+  if (d.inputs.empty())
+    throw ReportInputError(in_dir, "--in", in_dir, "a folder with rate.json, check.json or experiments/*.json");
+  // Validate the figures now, so that nothing is written for an invalid input.
+  for (const auto& b : d.blocks) {
+    try {
+      if (b.kind == Block::Kind::Figure) validate(b.figure);
+      if (b.kind == Block::Kind::Heatmap) validate(b.heatmap);
+    } catch (const std::invalid_argument& e) {
+      throw ReportInputError(in_dir, "figure", b.figure.name + b.heatmap.name, e.what());
+    }
+  }
+  return d;
+}
+
+namespace {
+std::string read_bytes(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream os;
+  os << f.rdbuf();
+  return os.str();
+}
+
+void write_bytes(const fs::path& p, const std::string& text) {
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f << text;
+    f.flush();
+    if (!f) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, p);
+}
+
+void html_table(std::ostringstream& h, const Table& t) {
+  h << "<table>\n<caption>" << escape_html(t.title) << "</caption>\n<thead><tr>";
+  for (const auto& c : t.columns) h << "<th>" << escape_html(c) << "</th>";
+  h << "</tr></thead>\n<tbody>\n";
+  for (const auto& row : t.rows) {
+    h << "<tr>";
+    for (const auto& c : row) h << "<td>" << escape_html(c) << "</td>";
+    h << "</tr>\n";
+  }
+  h << "</tbody>\n</table>\n";
+}
+
+void md_table(std::ostringstream& m, const Table& t) {
+  m << "**" << escape_markdown(t.title) << "**\n\n|";
+  for (const auto& c : t.columns) m << " " << escape_markdown(c) << " |";
+  m << "\n|";
+  for (std::size_t k = 0; k < t.columns.size(); ++k) m << " --- |";
+  m << "\n";
+  for (const auto& row : t.rows) {
+    m << "|";
+    for (const auto& c : row) m << " " << escape_markdown(c) << " |";
+    m << "\n";
+  }
+  m << "\n";
+}
+}  // namespace
+
+ReportOutput write_report(const ReportData& data, const std::string& out_dir) {
+  ReportOutput out;
+  const fs::path dir(out_dir);
+  const fs::path figs = dir / "figures";
+  fs::create_directories(figs);
+  std::ostringstream h, m;
+  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>mdnpg report</title>\n<style>\n"
+       "body{font-family:sans-serif;max-width:60em;margin:2em auto;padding:0 1em;color:#222}\n"
+       "table{border-collapse:collapse;margin:1em 0;font-size:90%}td,th{border:1px solid #bbb;padding:2px 6px;text-align:left}\n"
+       "caption{font-weight:bold;text-align:left;padding:4px 0}figure{margin:1.5em 0}img{max-width:100%}\n"
+       "figcaption{font-size:90%;color:#444}\n</style>\n</head>\n<body>\n<h1>mdnpg report</h1>\n<p>Inputs:";
+  m << "# mdnpg report\n\nInputs:";
+  for (const auto& in : data.inputs) {
+    h << " <code>" << escape_html(in) << "</code>";
+    m << " `" << escape_markdown(in) << "`";
+  }
+  h << ". Every figure is inlined (SVG); its data, gnuplot script and PNG/PDF renderings are in <code>figures/</code>.</p>\n";
+  m << ". Figures (SVG, PNG, PDF, data and gnuplot script) are in `figures/`.\n\n";
+  for (const auto& b : data.blocks) {
+    switch (b.kind) {
+      case Block::Kind::Heading:
+        h << "<h2>" << escape_html(b.text) << "</h2>\n";
+        m << "## " << escape_markdown(b.text) << "\n\n";
+        break;
+      case Block::Kind::Paragraph:
+        h << "<p>" << escape_html(b.text) << "</p>\n";
+        m << escape_markdown(b.text) << "\n\n";
+        break;
+      case Block::Kind::Table:
+        html_table(h, b.table);
+        md_table(m, b.table);
+        break;
+      case Block::Kind::Figure:
+      case Block::Kind::Heatmap: {
+        ++out.figures;
+        const auto res = b.kind == Block::Kind::Figure ? render(b.figure, figs.string()) : render(b.heatmap, figs.string());
+        for (const auto& f : res.files) out.files.push_back("figures/" + f);
+        const std::string& title = b.kind == Block::Kind::Figure ? b.figure.title : b.heatmap.title;
+        h << "<figure>\n";
+        if (res.rendered) {
+          ++out.rendered;
+          h << "<img alt=\"" << escape_html(title) << "\" src=\"data:image/svg+xml;base64,"
+            << base64(read_bytes(figs / (res.name + ".svg"))) << "\">\n";
+          m << "![" << escape_markdown(title) << "](figures/" << res.name << ".svg)\n\n";
+        } else {
+          out.warnings.push_back("figure " + res.name + " not rendered: " + res.message);
+          h << "<p>(figure not rendered: " << escape_html(res.message) << "; data in figures/" << escape_html(res.name)
+            << ".dat)</p>\n";
+          m << "(figure " << res.name << " not rendered; data in figures/" << res.name << ".dat)\n\n";
+        }
+        h << "<figcaption>" << escape_html(b.text) << " (figures/" << res.name << ".{svg,png,pdf,dat,gp})</figcaption>\n</figure>\n";
+        m << "*" << escape_markdown(b.text) << "*\n\n";
+        break;
+      }
+    }
+  }
+  h << "</body>\n</html>\n";
+  write_bytes(dir / "report.html", h.str());
+  write_bytes(dir / "report.md", m.str());
+  out.files.push_back("report.html");
+  out.files.push_back("report.md");
+  return out;
+}
+
+}  // namespace mdnpg::reports

@@ -1,0 +1,102 @@
+"""mdnpg rate and mdnpg report from the command line: the quick study writes rate.json/rate.csv
+and one line per fit; an interrupted study resumes to identical bytes whatever the thread count;
+invalid options exit 2 and write nothing; the report is self-contained and escapes hostile names.
+
+Run as: python3 test_rate_report_cli.py <path to mdnpg> <reference data dir>
+"""
+import json
+import os
+import shutil
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cli_harness import check, finish, run  # noqa: E402
+
+tmp = tempfile.mkdtemp(prefix="mdnpg-rate-")
+
+
+def read(path, mode="r"):
+    with open(path, mode) as f:
+        return f.read()
+
+
+study = os.path.join(tmp, "study")
+rc, out, err = run("rate", "--out", study, "--quick", "--threads", "2")
+check("quick rate study exits 0", rc == 0, err[:500])
+check("rate.json and rate.csv written", all(os.path.exists(os.path.join(study, f)) for f in ("rate.json", "rate.csv")))
+fit_lines = [l for l in out.splitlines() if " slope in " in l]
+rate = json.loads(read(os.path.join(study, "rate.json")))
+check("one printed line per fit", len(fit_lines) == len(rate["fits"]) > 0, out[:500])
+check("every fit has a verdict", all(f["verdict"] in ("consistent", "slower than claimed") for f in rate["fits"]),
+      str([f["verdict"] for f in rate["fits"]]))
+check("cells recorded", len(rate["cells"]) == len(read(os.path.join(study, "rate.csv")).splitlines()) - 1)
+check("not a terminal: no progress display", "\r" not in err, repr(err[:200]))
+first_json = read(os.path.join(study, "rate.json"), "rb")
+first_csv = read(os.path.join(study, "rate.csv"), "rb")
+
+# Interrupt: remove some cells (as if killed before they finished), cut one short, leave a temp file.
+cells = sorted(os.listdir(os.path.join(study, "cells")))
+for name in cells[::7]:
+    os.remove(os.path.join(study, "cells", name))
+cut = os.path.join(study, "cells", cells[3])
+text = read(cut)
+with open(cut, "w") as f:
+    f.write(text[: len(text) // 3])
+with open(os.path.join(study, "cells", cells[5] + ".tmp.1.0"), "w") as f:
+    f.write("{")
+rc, out2, err2 = run("rate", "--out", study, "--quick", "--threads", "1")
+check("resumed study exits 0", rc == 0, err2[:500])
+check("resumed study read cells back", "read back" in out2 and f"({len(cells) - len(cells[::7]) - 1} read back)" in out2, out2[:300])
+check("resume: rate.json identical bytes", read(os.path.join(study, "rate.json"), "rb") == first_json)
+check("resume: rate.csv identical bytes", read(os.path.join(study, "rate.csv"), "rb") == first_csv)
+check("the unreadable cell is reported", "recomputed" in err2, err2[:300])
+
+# Invalid options: exit 2, message names the option and value, nothing written.
+for args, what, needle in [(["--seeds", "0"], "seeds 0", "--seeds"), (["--c-eta", "-1"], "negative c_eta", "--c-eta"),
+                           (["--algorithms", "mdnpg,nosuch"], "unknown algorithm", "nosuch"),
+                           (["--agents", "0,2"], "n = 0", "--agents"),
+                           (["--topologies", "hypercube", "--agents", "3"], "hypercube on 3", "--topologies"),
+                           (["--iterations", "10,10"], "repeated T", "--iterations"),
+                           (["--c-b", "nan"], "c_B nan", "--c-b")]:
+    bad = os.path.join(tmp, "bad")
+    rc, out, err = run("rate", "--out", bad, "--quick", *args)
+    check(f"rate exit 2: {what}", rc == 2 and needle in err and not os.path.exists(bad), f"rc={rc} err={err[:300]}")
+rc, out, err = run("rate", "--quick")
+check("rate without --out: exit 2", rc == 2, err[:200])
+
+# The report: rate.json + a check.json and a generic figure with a hostile name.
+hostile = "</script><script>alert(1)</script>\"; system(\"rm\")"
+os.makedirs(os.path.join(study, "experiments"))
+with open(os.path.join(study, "check.json"), "w") as f:
+    json.dump({"statements": [{"label": hostile, "kind": "inequality", "verdict": "holds", "worst_ratio": 0.25,
+                               "worst": {"witness": hostile}}], "summary": {}}, f)
+with open(os.path.join(study, "experiments", "curves.json"), "w") as f:
+    json.dump({"kind": "figure", "id": hostile, "title": hostile, "x_label": "t", "y_label": "V",
+               "series": [{"name": hostile, "x": [0, 1, 2], "mean": [0, 1, 2], "lo": [-1, 0, 1], "hi": [1, 2, 3]}]}, f)
+rep = os.path.join(tmp, "report")
+rc, out, err = run("report", "--in", study, "--out", rep)
+check("report exits 0", rc == 0 and "warning" not in err, err[:500])
+html = read(os.path.join(rep, "report.html")) if rc == 0 else ""
+check("report.html has no external URL", "http://" not in html and "https://" not in html)
+check("report.html escapes hostile strings", "<script" not in html and "&lt;/script&gt;" in html)
+check("report.md written", os.path.exists(os.path.join(rep, "report.md")))
+figs = sorted(os.listdir(os.path.join(rep, "figures"))) if rc == 0 else []
+check("rate and speedup figures in every format",
+      all(f"{s}.{e}" in figs for s in ("rate_ring", "speedup_ring") for e in ("svg", "png", "pdf", "dat", "gp")), str(figs))
+check("no file outside figures/ from a hostile id", all("/" not in f and "<" not in f for f in figs))
+check("PNG signature", read(os.path.join(rep, "figures", "rate_ring.png"), "rb")[:8] == b"\x89PNG\r\n\x1a\n" if rc == 0 else False)
+
+for args, what in [(["--in", os.path.join(tmp, "nosuch"), "--out", os.path.join(tmp, "r2")], "missing input folder"),
+                   (["--in", tmp + "/empty-in", "--out", os.path.join(tmp, "r2")], "no results file")]:
+    os.makedirs(tmp + "/empty-in", exist_ok=True)
+    rc, out, err = run("report", *args)
+    check(f"report exit 2: {what}", rc == 2 and not os.path.exists(os.path.join(tmp, "r2")), f"rc={rc} err={err[:300]}")
+with open(os.path.join(study, "experiments", "broken.json"), "w") as f:
+    json.dump({"kind": "figure", "id": "b", "series": [{"name": "s", "x": [1, 2], "mean": [1]}]}, f)
+rc, out, err = run("report", "--in", study, "--out", os.path.join(tmp, "r3"))
+check("report exit 2 on a malformed figure, naming file and field",
+      rc == 2 and "broken.json" in err and "/series/0" in err and not os.path.exists(os.path.join(tmp, "r3")), err[:300])
+
+shutil.rmtree(tmp)
+finish()

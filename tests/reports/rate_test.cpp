@@ -1,0 +1,257 @@
+// The rate study (verify/include/mdnpg/verify/rate.hpp): the Corollary's schedule against hand
+// values, the slope fit on synthetic power laws of known exponent (coverage of the CI and a
+// negative control), and the sweep's resume and thread-count independence.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <unistd.h>
+
+#include "mdnpg/tabular/error.hpp"
+#include "mdnpg/tabular/random.hpp"
+#include "mdnpg/verify/rate.hpp"
+
+namespace mdnpg::verify {
+namespace {
+namespace fs = std::filesystem;
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+// --- schedule ---------------------------------------------------------------------------------
+
+// eta and beta are a product and a quotient of two cube roots (each within 1 ulp in glibc) and a
+// constant: at most 4 roundings of relative size eps/2 each, so 4 eps relative is a safe bound.
+TEST(CorollarySchedule, HandValues) {
+  const ScheduleConstants one{1.0, 1.0, 1.0};
+  // n = 8, T = 64: eta = 8^(2/3) / 64^(1/3) = 4/4, beta = 8^(1/3)/64^(2/3) = 2/16, B = ceil(4/4) = 1.
+  EXPECT_NEAR(corollary_step_size(one, 8, 64), 1.0, 4 * kEps);
+  EXPECT_NEAR(corollary_momentum(one, 8, 64), 0.125, 4 * kEps * 0.125);
+  EXPECT_EQ(corollary_batch_size(one, 8, 64), 1);
+  // n = 1, T = 1000: eta = 1/10, beta = 1/100, B = 10.
+  EXPECT_NEAR(corollary_step_size(one, 1, 1000), 0.1, 4 * kEps * 0.1);
+  EXPECT_NEAR(corollary_momentum(one, 1, 1000), 0.01, 4 * kEps * 0.01);
+  EXPECT_EQ(corollary_batch_size(one, 1, 1000), 10);
+  // T^(1/3) / n^(2/3) an exact integer must not be pushed to the next one by rounding: T = 8, n = 1 -> 2.
+  EXPECT_EQ(corollary_batch_size(one, 1, 8), 2);
+  // n = 2, T = 10: 10^(1/3)/2^(2/3) = 1.357... -> 2.
+  EXPECT_EQ(corollary_batch_size(one, 2, 10), 2);
+  // B >= 1 even when T^(1/3) < n^(2/3): n = 64, T = 8 -> 2/16 -> 1.
+  EXPECT_EQ(corollary_batch_size(one, 64, 8), 1);
+  // beta is clipped to 1: n = 8, T = 1 -> min(1, 2) = 1.
+  EXPECT_EQ(corollary_momentum(one, 8, 1), 1.0);
+  // Constants scale linearly: c_eta = 0.05, n = 4, T = 125: 0.05 * 4^(2/3) / 5.
+  const ScheduleConstants c{0.05, 0.5, 3.0};
+  EXPECT_NEAR(corollary_step_size(c, 4, 125), 0.05 * std::pow(4.0, 2.0 / 3.0) / 5.0, 4 * kEps * 0.03);
+  EXPECT_NEAR(corollary_momentum(c, 4, 125), 0.5 * std::cbrt(4.0) / 25.0, 4 * kEps * 0.04);
+  EXPECT_EQ(corollary_batch_size(c, 4, 125), 6);  // 3 * 5 / 4^(2/3) = 5.95 -> 6
+  const auto s = corollary_schedule(one, 8, 64);
+  EXPECT_EQ(s.batch_size, 1);
+  EXPECT_THROW(corollary_schedule(one, 0, 10), InvalidInput);
+  EXPECT_THROW(corollary_schedule(one, 1, 0), InvalidInput);
+}
+
+// --- fits -------------------------------------------------------------------------------------
+
+TEST(SlopeFit, ExactPowerLaw) {
+  // y = 3 x^(-1/2): the logs carry relative errors of a few eps, the design's log x spread is
+  // > 1, so the slope is exact to ~1e-15; 1e-12 leaves room without hiding a wrong formula.
+  std::vector<double> x{10, 100, 1000, 1e4}, y;
+  for (double v : x) y.push_back(3 * std::pow(v, -0.5));
+  const auto f = fit_loglog(x, y);
+  EXPECT_NEAR(f.slope, -0.5, 1e-12);
+  EXPECT_NEAR(f.intercept, std::log(3.0), 1e-12);
+  EXPECT_THROW(fit_loglog({1, 1}, {1, 2}), std::invalid_argument);   // one distinct x
+  EXPECT_THROW(fit_loglog({1, 2}, {1, -2}), std::invalid_argument);  // y <= 0
+}
+
+/// Synthetic study: S seeds of log y = log 2 + b log x + sigma z (z standard normal, the
+/// project's Rng), on the design x = 10, 100, 1000, 10^4.
+SlopeEstimate synthetic(double b, double sigma, int S, Rng& rng) {
+  std::vector<std::pair<std::vector<double>, std::vector<double>>> per_seed;
+  for (int s = 0; s < S; ++s) {
+    std::vector<double> x{10, 100, 1000, 1e4}, y;
+    for (double v : x) y.push_back(2 * std::pow(v, b) * std::exp(sigma * rng.normal()));
+    per_seed.emplace_back(x, y);
+  }
+  return estimate_slope(per_seed);
+}
+
+TEST(SlopeFit, ConfidenceIntervalCoversTheTrueSlope) {
+  // Gaussian noise in log y makes each per-seed OLS slope exactly normal, so the Student-t
+  // interval has coverage exactly 95%: over R = 400 independent studies the number of covering
+  // intervals is Binomial(400, 0.95), sd = sqrt(400 * 0.95 * 0.05) = 4.36; we accept +-3.5 sd
+  // (a wrong quantile, e.g. the normal's 1.96 for 4 df, gives ~88% and fails).
+  Rng rng(derive_seed(2024, 1));
+  const int R = 400;
+  int covered = 0, consistent = 0;
+  for (int r = 0; r < R; ++r) {
+    const auto e = synthetic(kClaimedExponent, 0.3, 5, rng);
+    if (e.ci_low <= kClaimedExponent && kClaimedExponent <= e.ci_high) ++covered;
+    if (slope_verdict(e) == "consistent") ++consistent;
+  }
+  const double sd = std::sqrt(R * 0.95 * 0.05);
+  EXPECT_GE(covered, R * 0.95 - 3.5 * sd);
+  EXPECT_LE(covered, R * 0.95 + 3.5 * sd);
+  // The verdict is one-sided (ci_low <= -2/3): at the claimed slope it holds with probability 97.5%.
+  EXPECT_GE(consistent, R * 0.975 - 3.5 * std::sqrt(R * 0.975 * 0.025));
+}
+
+TEST(SlopeFit, NegativeControlDetectsASlowerRate) {
+  // True slope -1/3 (half the claimed rate). The per-seed slope sd is sigma / sqrt(Sxx) = 0.3 /
+  // 5.14 = 0.058, the CI half-width about t_4 * 0.058 / sqrt(5) = 0.072, far below the gap 1/3:
+  // each study is "slower than claimed" unless its sample sd is ~4x too large (probability
+  // < 1e-3); we require 99% of 400 studies.
+  Rng rng(derive_seed(2024, 2));
+  const int R = 400;
+  int slower = 0;
+  for (int r = 0; r < R; ++r)
+    if (slope_verdict(synthetic(-1.0 / 3.0, 0.3, 5, rng)) == "slower than claimed") ++slower;
+  EXPECT_GE(slower, 0.99 * R);
+  // A faster rate is consistent with the bound.
+  Rng rng2(derive_seed(2024, 3));
+  const auto fast = synthetic(-1.0, 0.3, 5, rng2);
+  EXPECT_EQ(slope_verdict(fast), "consistent");
+  EXPECT_LT(fast.ci_high, kClaimedExponent);
+  // One seed: no interval.
+  EXPECT_EQ(slope_verdict(synthetic(-1.0, 0.3, 1, rng2)), "undetermined");
+}
+
+// --- the sweep --------------------------------------------------------------------------------
+
+RateStudyOptions tiny() {
+  RateStudyOptions o;
+  o.algorithms = {RateAlgorithm::Mdnpg, RateAlgorithm::DecentralizedPg};
+  o.agents = {1, 3};
+  o.iterations = {4, 16};
+  o.topologies = {"ring"};
+  o.seeds = 2;
+  o.root_seed = 11;
+  return o;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const auto p = fs::temp_directory_path() / ("mdnpg-rate-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream os;
+  os << f.rdbuf();
+  return os.str();
+}
+
+TEST(RateStudy, CellsAndFits) {
+  const auto o = tiny();
+  const auto cells = enumerate_cells(o);
+  ASSERT_EQ(cells.size(), 16u);  // 2 algorithms x 2 (n) x 2 (T) x 2 seeds
+  EXPECT_EQ(cells[0].topology, "single");  // n = 1: W = [1], shared by all topologies
+  const auto dir = fresh_dir("fits");
+  const auto res = run_rate_study(o, dir.string());
+  ASSERT_EQ(res.cells.size(), cells.size());
+  for (const auto& c : res.cells) {
+    EXPECT_GT(c.measured, 0);
+    EXPECT_TRUE(std::isfinite(c.measured));
+    EXPECT_EQ(c.schedule.batch_size, corollary_batch_size(o.constants, c.cell.agents, c.cell.iterations));
+    if (c.cell.agents == 1) {
+      EXPECT_EQ(c.rho, 0.0);
+    }
+    // ring on 3 agents with uniform weights is the complete W = 11^T/3: rho = 0 up to rounding.
+    EXPECT_LT(c.rho, 1e-12);
+    EXPECT_TRUE(fs::exists(dir / "cells" / (c.cell.id() + ".json")));
+  }
+  // Per algorithm: one nT fit, a T fit per n, an n fit per T.
+  EXPECT_EQ(res.fits.size(), 2u * (1 + 2 + 2));
+  for (const auto& f : res.fits) {
+    EXPECT_EQ(f.estimate.seeds, 2);
+    EXPECT_TRUE(f.verdict == "consistent" || f.verdict == "slower than claimed") << f.describe();
+    EXPECT_LE(f.estimate.ci_low, f.estimate.slope);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(RateStudy, ResumeAfterInterruptionGivesIdenticalBytes) {
+  const auto o = tiny();
+  const auto dir = fresh_dir("resume");
+  const auto full = run_rate_study(o, dir.string());
+  const std::string expected = to_json(o, full).dump(1) + to_csv(full);
+  EXPECT_EQ(full.cells_from_disk, 0);
+  // Simulate an interruption: some cells missing, a stale temporary file, one cell file cut short.
+  const auto cells = enumerate_cells(o);
+  fs::remove(dir / "cells" / (cells[1].id() + ".json"));
+  fs::remove(dir / "cells" / (cells[6].id() + ".json"));
+  fs::remove(dir / "cells" / (cells[13].id() + ".json"));
+  { std::ofstream(dir / "cells" / (cells[1].id() + ".json.tmp.999.0")) << "{\"study\":"; }
+  const auto cut = dir / "cells" / (cells[9].id() + ".json");
+  const std::string text = slurp(cut);
+  { std::ofstream(cut, std::ios::trunc) << text.substr(0, text.size() / 2); }
+  auto o2 = o;
+  o2.threads = 2;
+  const auto resumed = run_rate_study(o2, dir.string());
+  EXPECT_EQ(resumed.cells_from_disk, 16 - 4);
+  EXPECT_EQ(resumed.cells_recomputed_invalid, 1);
+  EXPECT_EQ(to_json(o, resumed).dump(1) + to_csv(resumed), expected);
+  EXPECT_EQ(slurp(cut), text);  // the cut cell was rewritten with the same bytes
+  // A study with other constants in the same folder recomputes every cell (the fingerprint differs).
+  auto other = o;
+  other.constants.c_eta *= 2;
+  const auto re = run_rate_study(other, dir.string());
+  EXPECT_EQ(re.cells_from_disk, 0);
+  EXPECT_EQ(re.cells_recomputed_invalid, 16);
+  fs::remove_all(dir);
+}
+
+TEST(RateStudy, ThreadCountDoesNotChangeResults) {
+  auto o = tiny();
+  const auto a = fresh_dir("threads1"), b = fresh_dir("threads3");
+  o.threads = 1;
+  const auto r1 = run_rate_study(o, a.string());
+  o.threads = 3;
+  const auto r3 = run_rate_study(o, b.string());
+  o.threads = 1;  // the options record is the same apart from the thread count
+  EXPECT_EQ(to_json(o, r1).dump(), to_json(o, r3).dump());
+  for (const auto& c : enumerate_cells(o))
+    EXPECT_EQ(slurp(a / "cells" / (c.id() + ".json")), slurp(b / "cells" / (c.id() + ".json")));
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(RateStudy, InvalidOptionsNameTheOption) {
+  const auto expect_field = [](RateStudyOptions o, const std::string& field) {
+    try {
+      validate(o);
+      ADD_FAILURE() << "accepted invalid " << field;
+    } catch (const InvalidInput& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+  };
+  auto o = tiny();
+  o.agents = {0};
+  expect_field(o, "--agents");
+  o = tiny();
+  o.agents = {3, 3};
+  expect_field(o, "--agents");
+  o = tiny();
+  o.seeds = 0;
+  expect_field(o, "--seeds");
+  o = tiny();
+  o.constants.c_eta = -1;
+  expect_field(o, "--c-eta");
+  o = tiny();
+  o.constants.c_beta = std::numeric_limits<double>::infinity();
+  expect_field(o, "--c-beta");
+  o = tiny();
+  o.topologies = {"hypercube"};  // needs n = 2^k: n = 3 is impossible
+  expect_field(o, "--topologies");
+  o = tiny();
+  o.topologies = {"no-such-graph"};
+  expect_field(o, "--topologies");
+  EXPECT_THROW(parse_rate_algorithm("nosuch"), InvalidInput);
+  EXPECT_EQ(parse_rate_algorithm("decentralized-pg"), RateAlgorithm::DecentralizedPg);
+}
+
+}  // namespace
+}  // namespace mdnpg::verify

@@ -1,0 +1,182 @@
+// The report (reports/include/mdnpg/reports/report.hpp) from a tiny real rate sweep, a check.json
+// and generic experiment files with hostile strings: every referenced file exists, the HTML is
+// self-contained and escapes everything; invalid inputs are rejected before anything is written.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <unistd.h>
+
+#include "mdnpg/reports/escape.hpp"
+#include "mdnpg/reports/plot.hpp"
+#include "mdnpg/reports/report.hpp"
+#include "mdnpg/verify/rate.hpp"
+
+namespace mdnpg::reports {
+namespace {
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+const std::string kHostile = "</script><script>alert(1)</script>\"; system(\"rm\")";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream os;
+  os << f.rdbuf();
+  return os.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const auto p = fs::temp_directory_path() / ("mdnpg-report-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+void put(const fs::path& p, const json& j) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << j.dump(1);
+}
+
+/// DIR with rate.json from a real (tiny) sweep, a check.json and experiments/.
+fs::path make_inputs(const std::string& name) {
+  const auto dir = fresh_dir(name);
+  verify::RateStudyOptions o;
+  o.algorithms = {verify::RateAlgorithm::Mdnpg, verify::RateAlgorithm::Mdpgt};
+  o.agents = {1, 3};
+  o.iterations = {4, 16};
+  o.topologies = {"ring"};
+  o.seeds = 2;
+  const auto res = verify::run_rate_study(o, (dir / "study").string());
+  put(dir / "rate.json", verify::to_json(o, res));
+  put(dir / "check.json",
+      {{"statements",
+        {{{"label", kHostile}, {"kind", "inequality"}, {"verdict", "holds"}, {"worst_ratio", 0.5},
+          {"worst", {{"witness", "t = 3 " + kHostile}}}, {"reference", "Lemma x"}},
+         {{"label", "err"}, {"verdict", "error"}, {"error", "boom"}}}},
+       {"summary", {{"statements", 2}}}});
+  put(dir / "experiments" / "curves.json",
+      {{"kind", "figure"}, {"id", "curves " + kHostile}, {"title", "Learning curves " + kHostile}, {"x_label", "t"},
+       {"y_label", "V"}, {"log_x", false}, {"log_y", false},
+       {"series", {{{"name", kHostile}, {"x", {0, 1, 2}}, {"mean", {0.1, 0.2, 0.4}}, {"lo", {0.0, 0.1, 0.3}}, {"hi", {0.2, 0.3, 0.5}}},
+                   {{"name", "no band"}, {"x", {0, 1, 2}}, {"mean", {0.0, 0.1, nullptr}}}}}});
+  put(dir / "experiments" / "more.json",
+      json::array({{{"kind", "table"}, {"id", "t1"}, {"title", "A table " + kHostile}, {"columns", {"a", kHostile}},
+                    {"rows", {{1.5, "x|y"}, {nullptr, true}}}},
+                   {{"kind", "heatmap"}, {"id", "fisher"}, {"title", "F"}, {"matrix", {{1, 0.2}, {0.2, 2}}}}}));
+  return dir;
+}
+
+TEST(Report, FromATinySweep) {
+  if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed (apt-get install gnuplot-nox)";
+  const auto in = make_inputs("in");
+  const auto out = fresh_dir("out");
+  const auto data = load_report(in.string());
+  EXPECT_EQ(data.inputs.size(), 4u);
+  const auto res = write_report(data, out.string());
+  EXPECT_TRUE(res.warnings.empty()) << res.warnings.front();
+  // rate_ring, speedup_ring, the learning curves and the heat map.
+  EXPECT_EQ(res.figures, 4);
+  EXPECT_EQ(res.rendered, 4);
+  for (const auto& f : res.files) EXPECT_TRUE(fs::exists(out / f)) << f;
+  for (const char* stem : {"rate_ring", "speedup_ring", "exp_fisher"})
+    for (const char* ext : {".svg", ".png", ".pdf", ".dat", ".gp"})
+      EXPECT_TRUE(fs::exists(out / "figures" / (std::string(stem) + ext))) << stem << ext;
+  // Every file the Markdown references exists.
+  const auto md = slurp(out / "report.md");
+  const std::regex link(R"(\]\((figures/[^)]+)\))");
+  int links = 0;
+  for (auto it = std::sregex_iterator(md.begin(), md.end(), link); it != std::sregex_iterator(); ++it, ++links)
+    EXPECT_TRUE(fs::exists(out / (*it)[1].str())) << (*it)[1].str();
+  EXPECT_EQ(links, 4);
+  for (const auto& e : fs::directory_iterator(out / "figures")) {
+    const auto bytes = slurp(e.path());
+    const auto ext = e.path().extension().string();
+    if (ext == ".png") {
+      EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << e.path();
+    } else if (ext == ".svg") {
+      EXPECT_TRUE(bytes.rfind("<?xml", 0) == 0 || bytes.rfind("<svg", 0) == 0) << e.path();
+      EXPECT_NE(bytes.find("</svg>"), std::string::npos) << e.path();
+    } else if (ext == ".pdf") {
+      EXPECT_EQ(bytes.substr(0, 5), "%PDF-") << e.path();
+    }
+  }
+  // Self-contained: no external resource. The SVGs are inlined as base64 data, so not even
+  // their xmlns appears in clear.
+  const auto html = slurp(out / "report.html");
+  EXPECT_EQ(html.find("http://"), std::string::npos);
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+  std::size_t imgs = 0;
+  for (std::size_t p = html.find("src=\"data:image/svg+xml;base64,"); p != std::string::npos;
+       p = html.find("src=\"data:image/svg+xml;base64,", p + 1))
+    ++imgs;
+  EXPECT_EQ(imgs, 4u);
+  // Hostile strings are escaped: no script element, the text is there as entities.
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_NE(html.find("&lt;/script&gt;&lt;script&gt;alert(1)&lt;/script&gt;&quot;; system(&quot;rm&quot;)"), std::string::npos);
+  // Markdown: every '<' is backslash-escaped (CommonMark then shows it as text, never as HTML).
+  for (std::size_t p = md.find('<'); p != std::string::npos; p = md.find('<', p + 1)) {
+    ASSERT_GT(p, 0u);
+    EXPECT_EQ(md[p - 1], '\\') << md.substr(p > 20 ? p - 20 : 0, 40);
+  }
+  EXPECT_NE(md.find("\\</script\\>"), std::string::npos);
+  // In the gnuplot script the hostile legend is one escaped single-quoted literal.
+  std::string gp;
+  for (const auto& e : fs::directory_iterator(out / "figures"))
+    if (e.path().filename().string().rfind("exp_curves", 0) == 0 && e.path().extension() == ".gp") gp = slurp(e.path());
+  ASSERT_FALSE(gp.empty());
+  EXPECT_NE(gp.find("title '" + escape_gnuplot(kHostile) + "'"), std::string::npos);
+  // The rate fits table is in the report.
+  EXPECT_NE(html.find("Log-log slopes"), std::string::npos);
+  EXPECT_NE(html.find("n at T = 16"), std::string::npos);
+  fs::remove_all(in);
+  fs::remove_all(out);
+}
+
+void expect_rejected(const fs::path& in, const std::string& file_part) {
+  const auto out = fresh_dir("rejected");
+  try {
+    const auto d = load_report(in.string());
+    ADD_FAILURE() << "accepted an invalid input";
+  } catch (const ReportInputError& e) {
+    EXPECT_NE(e.file().find(file_part), std::string::npos) << e.what();
+    EXPECT_FALSE(e.constraint().empty());
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Report, InvalidInputsAreRejectedBeforeWriting) {
+  expect_rejected(fresh_dir("nonexistent"), "nonexistent");
+  const auto empty = fresh_dir("empty");
+  fs::create_directories(empty);
+  expect_rejected(empty, "empty");  // no results file at all
+  const auto bad = fresh_dir("bad");
+  put(bad / "experiments" / "x.json",
+      {{"kind", "figure"}, {"id", "x"}, {"series", {{{"name", "a"}, {"x", {1, 2}}, {"mean", {1}}}}}});
+  expect_rejected(bad, "experiments/x.json");
+  put(bad / "experiments" / "x.json", {{"kind", "figure"}, {"id", "x"}, {"log_y", true},
+                                       {"series", {{{"name", "a"}, {"x", {1, 2}}, {"mean", {1, -1}}}}}});
+  expect_rejected(bad, "experiments/x.json");
+  put(bad / "experiments" / "x.json", {{"kind", "movie"}, {"id", "x"}});
+  expect_rejected(bad, "experiments/x.json");
+  fs::remove_all(bad / "experiments");
+  { std::ofstream(bad / "check.json") << "{\"statements\": [1, 2"; }
+  expect_rejected(bad, "check.json");
+  fs::remove_all(empty);
+  fs::remove_all(bad);
+}
+
+TEST(Report, Base64) {
+  EXPECT_EQ(base64(""), "");
+  EXPECT_EQ(base64("f"), "Zg==");
+  EXPECT_EQ(base64("fo"), "Zm8=");
+  EXPECT_EQ(base64("foo"), "Zm9v");
+  EXPECT_EQ(base64("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(base64(std::string("\xff\x00\x10", 3)), "/wAQ");
+}
+
+}  // namespace
+}  // namespace mdnpg::reports

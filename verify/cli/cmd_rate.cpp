@@ -1,0 +1,92 @@
+// mdnpg rate: the heuristic rate study of CHECKLIST §10.5 (Corollary `corollary`'s schedule with
+// practical constants, log-log slopes in nT, T and n; verify/include/mdnpg/verify/rate.hpp).
+// Writes DIR/cells/<cell>.json as cells finish (a rerun resumes), then DIR/rate.json and
+// DIR/rate.csv; prints one line per fit. Invalid options: exit 2, nothing written.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <unistd.h>
+
+#include "command.hpp"
+#include "parse.hpp"
+#include "mdnpg/tabular/error.hpp"
+#include "mdnpg/verify/rate.hpp"
+#include "text_util.hpp"
+
+namespace mdnpg::cli {
+
+Command make_rate_command() {
+  Command c;
+  c.name = "rate";
+  c.summary = "rate study: the Corollary's schedule, log-log slopes in nT, T and n vs the claimed -2/3";
+  c.run = [](const std::vector<std::string>& args, std::ostream& out, std::ostream& err) -> int {
+    std::string out_dir;
+    bool quick = false;
+    std::vector<std::string> algorithms, topologies;
+    std::vector<int> agents, iterations;
+    auto o = verify::default_rate_study();
+    CLI::App app{"mdnpg rate: E||grad V(theta_out)||^2 (exact, averaged over i and t = 0..T) on multi-task Garnets under\n"
+                 "the Corollary's schedule eta = c_eta n^(2/3) T^(-1/3), beta = min(1, c_beta n^(1/3) T^(-2/3)),\n"
+                 "B = ceil(c_B T^(1/3) / n^(2/3)); slopes with 95% Student-t CIs over seeds vs the claimed -2/3.\n"
+                 "A heuristic scaling experiment, not a test of the Corollary (which needs T > 2e9 n^2)."};
+    app.add_option("--out", out_dir, "output folder (cells/, rate.json, rate.csv); rerunning resumes")->required();
+    app.add_flag("--quick", quick, "the quick study (seconds): n in {1,2,4}, T in {8,32,128}, 3 seeds, mdnpg and decentralized-pg");
+    app.add_option("--algorithms", algorithms, "comma-separated: mdnpg, mdpgt, decentralized-pg (default all; --quick: mdnpg, decentralized-pg)")
+        ->delimiter(',');
+    app.add_option("--topologies", topologies, "comma-separated topology names (default ring)")->delimiter(',');
+    app.add_option("--agents", agents, "comma-separated n values (default 1,2,4,8)")->delimiter(',');
+    app.add_option("--iterations", iterations, "comma-separated T values (default 16,64,256,1024,4096)")->delimiter(',');
+    app.add_option("--seeds", o.seeds, "replicates per cell (default 4; the CI needs >= 2)");
+    app.add_option("--threads", o.threads, "cells in parallel (default 0: all cores); results do not depend on it");
+    app.add_option("--root-seed", o.root_seed, "root seed (models: derive_seed(root, i); runs: their own stream)");
+    app.add_option("--c-eta", o.constants.c_eta, "c_eta (default 0.05)");
+    app.add_option("--c-beta", o.constants.c_beta, "c_beta (default 1, the Corollary's)");
+    app.add_option("--c-b", o.constants.c_batch, "c_B (default 1, the Corollary's)");
+    app.add_option("--states", o.num_states, "Garnet S (default 5)");
+    app.add_option("--actions", o.num_actions, "Garnet A (default 3)");
+    app.add_option("--branching", o.branching, "Garnet branching (default 2)");
+    app.add_option("--horizon", o.horizon, "H (default 5)");
+    app.add_option("--gamma", o.gamma, "discount (default 0.9)");
+    app.add_option("--damping", o.damping, "mdnpg: eps of (F + eps I)^-1 (default 0.1)");
+    app.add_option("--entropy-weight", o.entropy_weight, "decentralized-pg: lambda (default 0: plain decentralized PG)");
+    if (!parse_or_help(app, args, out)) return kExitOk;
+    if (quick) {
+      const auto q = verify::quick_rate_study();
+      o.algorithms = q.algorithms;
+      o.agents = q.agents;
+      o.iterations = q.iterations;
+      o.topologies = q.topologies;
+      if (!app.count("--seeds")) o.seeds = q.seeds;
+    }
+    if (!algorithms.empty()) {
+      o.algorithms.clear();
+      for (const auto& a : algorithms) o.algorithms.push_back(verify::parse_rate_algorithm(a, "--algorithms"));
+    }
+    if (!topologies.empty()) o.topologies = topologies;
+    if (!agents.empty()) o.agents = agents;
+    if (!iterations.empty()) o.iterations = iterations;
+    verify::validate(o);  // before anything is written
+    if (std::filesystem::exists(out_dir) && !std::filesystem::is_directory(out_dir))
+      throw InvalidInput("options", "--out", "", printable(out_dir), "a folder (or a path where one can be created)");
+    const bool tty = ::isatty(2) != 0;
+    verify::RateProgress progress;
+    if (tty)
+      progress = [&err](int done, int total, int from_disk) {
+        err << "\rmdnpg rate: " << done << " / " << total << " cells (" << from_disk << " read back)" << std::flush;
+      };
+    const auto res = verify::run_rate_study(o, out_dir, progress);
+    if (tty) err << "\n";
+    if (res.cells_recomputed_invalid > 0)
+      err << "mdnpg rate: " << res.cells_recomputed_invalid
+          << " cell files were unreadable or from another study and were recomputed\n";
+    const std::filesystem::path dir(out_dir);
+    write_file_atomically((dir / "rate.json").string(), verify::to_json(o, res).dump(1) + "\n");
+    write_file_atomically((dir / "rate.csv").string(), verify::to_csv(res));
+    out << "# mdnpg rate: " << res.cells.size() << " cells (" << res.cells_from_disk << " read back), " << res.fits.size()
+        << " fits; claimed exponent -2/3 as a bound (consistent: CI reaches <= -2/3; slower than claimed: CI above)\n";
+    for (const auto& f : res.fits) out << f.describe() << "\n";
+    return kExitOk;
+  };
+  return c;
+}
+
+}  // namespace mdnpg::cli
