@@ -34,11 +34,13 @@ Command make_rate_command() {
         ->delimiter(',');
     app.add_option("--topologies", topologies, "comma-separated topology names (default ring)")->delimiter(',');
     app.add_option("--agents", agents, "comma-separated n values (default 1,2,4,8)")->delimiter(',');
-    app.add_option("--iterations", iterations, "comma-separated T values (default 16,64,256,1024,4096)")->delimiter(',');
+    app.add_option("--iterations", iterations, "comma-separated T values (default 10,32,100,316,1000,3162,10000)")->delimiter(',');
+    app.add_flag("--same-model", o.same_model,
+                 "every agent samples agent 0's Garnet, so V does not change with n (isolates the speedup in n)");
     app.add_option("--seeds", o.seeds, "replicates per cell (default 4; the CI needs >= 2)");
     app.add_option("--threads", o.threads, "cells in parallel (default 0: all cores); results do not depend on it");
     app.add_option("--root-seed", o.root_seed, "root seed (models: derive_seed(root, i); runs: their own stream)");
-    app.add_option("--c-eta", o.constants.c_eta, "c_eta (default 0.05)");
+    app.add_option("--c-eta", o.constants.c_eta, "c_eta (default 1)");
     app.add_option("--c-beta", o.constants.c_beta, "c_beta (default 1, the Corollary's)");
     app.add_option("--c-b", o.constants.c_batch, "c_B (default 1, the Corollary's)");
     app.add_option("--states", o.num_states, "Garnet S (default 5)");

@@ -145,7 +145,7 @@ RateStudyOptions default_rate_study() {
   RateStudyOptions o;
   o.algorithms = {RateAlgorithm::Mdnpg, RateAlgorithm::Mdpgt, RateAlgorithm::DecentralizedPg};
   o.agents = {1, 2, 4, 8};
-  o.iterations = {16, 64, 256, 1024, 4096};
+  o.iterations = {10, 32, 100, 316, 1000, 3162, 10000};  // three decades, half-decade steps
   o.topologies = {"ring"};
   o.seeds = 4;
   return o;
@@ -274,7 +274,7 @@ CellResult run_cell(const RateStudyOptions& o, const RateCell& cell) {
   for (int i = 0; i < n; ++i)
     models.mdps.push_back(tabular::garnet({.num_states = o.num_states, .num_actions = o.num_actions, .branching = o.branching,
                                            .gamma = o.gamma, .horizon = o.horizon,
-                                           .seed = derive_seed(o.root_seed, static_cast<std::uint64_t>(i))}));
+                                           .seed = derive_seed(o.root_seed, o.same_model ? 0 : static_cast<std::uint64_t>(i))}));
   models.parametrization = tabular::SoftmaxParametrization::tabular(o.num_states, o.num_actions);
   const auto W = cell_mixing_matrix(o, cell.topology, n);
   r.rho = rho_of(W);
@@ -326,7 +326,8 @@ json study_fingerprint(const RateStudyOptions& o) {
   return {{"root_seed", o.root_seed}, {"c_eta", o.constants.c_eta}, {"c_beta", o.constants.c_beta},
           {"c_batch", o.constants.c_batch}, {"weights", o.weights}, {"num_states", o.num_states},
           {"num_actions", o.num_actions}, {"branching", o.branching}, {"horizon", o.horizon}, {"gamma", o.gamma},
-          {"damping", o.damping}, {"entropy_weight", o.entropy_weight}, {"model", "garnet, agent i seed derive_seed(root_seed, i)"}};
+          {"damping", o.damping}, {"entropy_weight", o.entropy_weight},
+          {"model", o.same_model ? "garnet, every agent seed derive_seed(root_seed, 0)" : "garnet, agent i seed derive_seed(root_seed, i)"}};
 }
 
 json to_json(const CellResult& r) {

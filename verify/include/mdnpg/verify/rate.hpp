@@ -34,7 +34,10 @@ namespace mdnpg::verify {
 ///   beta = min(1, c_beta n^{1/3} T^{-2/3}) (Corollary: c_beta = 1; clipped so beta is a weight)
 ///   B    = max(1, ceil(c_B T^{1/3} / n^{2/3}))  (Corollary: c_B = 1)
 struct ScheduleConstants {
-  double c_eta = 0.05;  ///< our choice: the largest round value for which no cell of the default study is unstable (reports/README.md)
+  /// The unit constant, like c_beta and c_B (not tuned to the result). Sensitivity seen on
+  /// smaller grids (reports/README.md): c_eta = 0.05 leaves the policy on its initial plateau for
+  /// T <= 128 (slopes near 0, a transient, not a rate); c_eta in [0.5, 8] learns in every cell.
+  double c_eta = 1.0;
   double c_beta = 1.0;  ///< the Corollary's
   double c_batch = 1.0; ///< the Corollary's
 };
@@ -106,9 +109,11 @@ RateAlgorithm parse_rate_algorithm(const std::string& name, const std::string& s
 
 /// Everything that determines the results. Models: agent i (0-based) is the Garnet with seed
 /// derive_seed(root_seed, i), the same in every cell, seed and algorithm, so the study with n
-/// agents uses agents 0..n-1 and the n-sweep adds agents to a fixed prefix (the objective
-/// V = (1/n) sum_i V_i still changes with n; sharing the prefix is the closest a multi-task
-/// n-sweep can get to a fixed problem). Runs: replicate s of every cell uses the run seed
+/// agents uses agents 0..n-1 and the n-sweep adds agents to a fixed prefix. The objective
+/// V = (1/n) sum_i V_i still changes with n: for independent Garnets ||grad V(theta^0)||^2
+/// itself falls like 1/n (averaging n independent gradients), so slopes in n of the multi-task
+/// study mix the objective's change with any speedup. With `same_model` every agent gets the
+/// Garnet of agent 0 (V independent of n): then a slope in n measures the speedup alone. Runs: replicate s of every cell uses the run seed
 /// derive_seed(derive_seed(root_seed, kRunStream), s) (common random numbers across cells of one
 /// replicate; agent i of the run then draws from derive_seed(run seed, i) as in run_mdnpg).
 struct RateStudyOptions {
@@ -120,6 +125,7 @@ struct RateStudyOptions {
   int seeds = 4;
   std::uint64_t root_seed = 0;
   ScheduleConstants constants{};
+  bool same_model = false;      ///< every agent samples agent 0's Garnet (see above)
   int num_states = 5, num_actions = 3, branching = 2, horizon = 5;
   double gamma = 0.9;
   double damping = 0.1;         ///< eps of MDNPG's (F + eps I)^{-1} (the released code's)
