@@ -219,6 +219,26 @@ TEST(RateStudy, ThreadCountDoesNotChangeResults) {
   fs::remove_all(b);
 }
 
+TEST(RateStudy, SameModelMakesTheObjectiveIndependentOfN) {
+  // With eta ~ 1e-12 the iterates stay at theta^0 up to ~1e-12 (gradients are O(1)), so the
+  // measured quantity is ||grad V(theta^0)||^2 up to a relative 1e-9. With every agent on agent
+  // 0's Garnet, V = V_0 for every n; with distinct Garnets V (and so the value) changes with n.
+  auto o = tiny();
+  o.algorithms = {RateAlgorithm::Mdnpg};
+  o.constants.c_eta = 1e-12;
+  o.iterations = {1};
+  o.seeds = 1;
+  const auto at = [&](int n) { return run_cell(o, {RateAlgorithm::Mdnpg, n == 1 ? "single" : "ring", n, 1, 0}).measured; };
+  const double distinct1 = at(1), distinct3 = at(3);
+  EXPECT_GT(std::abs(distinct3 - distinct1), 1e-3 * distinct1);
+  o.same_model = true;
+  EXPECT_NEAR(at(3), at(1), 1e-9 * at(1));
+  EXPECT_EQ(at(1), distinct1);  // n = 1: agent 0's Garnet in both designs, the same computation
+  auto shared = tiny();
+  shared.same_model = true;
+  EXPECT_NE(study_fingerprint(shared), study_fingerprint(tiny()));  // cells of the two designs never mix
+}
+
 TEST(RateStudy, InvalidOptionsNameTheOption) {
   const auto expect_field = [](RateStudyOptions o, const std::string& field) {
     try {
