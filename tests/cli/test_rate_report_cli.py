@@ -35,6 +35,25 @@ check("not a terminal: no progress display", "\r" not in err, repr(err[:200]))
 first_json = read(os.path.join(study, "rate.json"), "rb")
 first_csv = read(os.path.join(study, "rate.csv"), "rb")
 
+# On a terminal (stderr a pty) the study shows its progress; the results do not change.
+import pty  # noqa: E402
+import subprocess  # noqa: E402
+master, slave = pty.openpty()
+p = subprocess.run([sys.argv[1], "rate", "--out", study, "--quick"], stdout=subprocess.PIPE, stderr=slave, timeout=600)
+os.close(slave)
+tty_err = b""
+try:
+    while True:
+        chunk = os.read(master, 4096)
+        if not chunk:
+            break
+        tty_err += chunk
+except OSError:  # the pty is drained
+    pass
+os.close(master)
+check("terminal: progress display", p.returncode == 0 and b"\rmdnpg rate: " in tty_err and b"cells (" in tty_err, repr(tty_err[:200]))
+check("terminal run: same rate.json", read(os.path.join(study, "rate.json"), "rb") == first_json)
+
 # Interrupt: remove some cells (as if killed before they finished), cut one short, leave a temp file.
 cells = sorted(os.listdir(os.path.join(study, "cells")))
 for name in cells[::7]:
