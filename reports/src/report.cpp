@@ -358,6 +358,26 @@ void rate_blocks(const json& j, const std::string& file, std::vector<Block>& blo
       blocks.push_back(s);
     }
   }
+  if (j.contains("fisher") && j.at("fisher").is_object() && j.at("fisher").contains("matrix")) {
+    const auto& m = j.at("fisher").at("matrix");
+    Block hb;
+    hb.kind = Block::Kind::Heatmap;
+    hb.heatmap.name = "rate_fisher";
+    hb.heatmap.title = "F(theta^{T+1}) of agent 0, cell " + r.str(j.at("fisher"), "/fisher", "cell");
+    hb.heatmap.x_label = "parameter s*A + a";
+    hb.heatmap.y_label = "parameter s*A + a";
+    if (!m.is_array() || m.empty()) r.fail("/fisher/matrix", m, "a non-empty array of rows");
+    for (std::size_t k = 0; k < m.size(); ++k) {
+      if (!m[k].is_array() || m[k].size() != m.size()) r.fail("/fisher/matrix/" + std::to_string(k), m[k], "a square matrix");
+      std::vector<double> row;
+      for (std::size_t c = 0; c < m[k].size(); ++c) row.push_back(r.number(m[k][c], "/fisher/matrix/" + std::to_string(k) + "/" + std::to_string(c)));
+      hb.heatmap.matrix.push_back(row);
+    }
+    hb.text = "The exact horizon-averaged Fisher matrix (def fim) of agent 0's model at agent 0's final iterate: block "
+              "diagonal over states (tabular softmax), small blocks where the policy is near-deterministic, which is "
+              "what the damping eps of (F + eps I)^-1 guards against.";
+    blocks.push_back(hb);
+  }
   Block tb;
   tb.kind = Block::Kind::Table;
   tb.table.id = "rate_fits";

@@ -163,6 +163,28 @@ TEST(RateStudy, CellsAndFits) {
     EXPECT_LT(c.rho, 1e-12);
     EXPECT_TRUE(fs::exists(dir / "cells" / (c.cell.id() + ".json")));
   }
+  // The Fisher snapshot (first algorithm, smallest n, largest T, seed 0) is the tabular-softmax
+  // F = blockdiag_s c_s (diag pi_s - pi_s pi_s^T): symmetric, zero off the state blocks, rows
+  // summing to 0 (pi_s sums to 1). Entries are O(1); sums of A = 3 of them carry a few eps of
+  // rounding: 1e-14 absolute.
+  EXPECT_EQ(res.fisher.cell.id(), "mdnpg_single_n1_T16_s0");
+  const int d = o.num_states * o.num_actions;
+  ASSERT_EQ(res.fisher.matrix.size(), static_cast<std::size_t>(d));
+  double trace = 0;
+  for (int a = 0; a < d; ++a) {
+    double row = 0;
+    for (int b = 0; b < d; ++b) {
+      const double v = res.fisher.matrix[a][b];
+      row += v;
+      EXPECT_EQ(v, res.fisher.matrix[b][a]);
+      if (a / o.num_actions != b / o.num_actions) {
+        EXPECT_EQ(v, 0.0) << a << "," << b;
+      }
+    }
+    EXPECT_NEAR(row, 0.0, 1e-14);
+    trace += res.fisher.matrix[a][a];
+  }
+  EXPECT_GT(trace, 0.0);
   // Per algorithm: one nT fit, a T fit per n, an n fit per T.
   EXPECT_EQ(res.fits.size(), 2u * (1 + 2 + 2));
   for (const auto& f : res.fits) {

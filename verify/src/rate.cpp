@@ -24,6 +24,7 @@
 #include "mdnpg/core/graph.hpp"
 #include "mdnpg/core/mdnpg.hpp"
 #include "mdnpg/tabular/environments.hpp"
+#include "mdnpg/tabular/exact.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/random.hpp"
 
@@ -264,7 +265,20 @@ std::vector<RateCell> enumerate_cells(const RateStudyOptions& o) {
   return cells;
 }
 
-CellResult run_cell(const RateStudyOptions& o, const RateCell& cell) {
+namespace {
+CellResult run_cell_impl(const RateStudyOptions& o, const RateCell& cell, FisherSnapshot* fisher);
+}  // namespace
+
+CellResult run_cell(const RateStudyOptions& o, const RateCell& cell) { return run_cell_impl(o, cell, nullptr); }
+
+FisherSnapshot fisher_at_end(const RateStudyOptions& o, const RateCell& cell) {
+  FisherSnapshot f;
+  run_cell_impl(o, cell, &f);
+  return f;
+}
+
+namespace {
+CellResult run_cell_impl(const RateStudyOptions& o, const RateCell& cell, FisherSnapshot* fisher) {
   const int n = cell.agents, T = cell.iterations;
   CellResult r;
   r.cell = cell;
@@ -307,8 +321,19 @@ CellResult run_cell(const RateStudyOptions& o, const RateCell& cell) {
   r.measured = sum / static_cast<double>(res.records.size());
   r.final_grad_norm2 = res.records.back().grad_norm2_avg;
   r.final_value = res.records.back().value_at_mean;
+  if (fisher != nullptr) {
+    const Eigen::VectorXd th = res.theta_final.col(0);
+    const tabular::SoftmaxPolicy<double> policy(models.parametrization, std::vector<double>(th.data(), th.data() + th.size()));
+    const auto F = tabular::fisher_information_horizon_averaged(models.mdps[0], policy).to_dense();
+    const auto d = static_cast<std::size_t>(th.size());
+    fisher->cell = cell;
+    fisher->matrix.assign(d, std::vector<double>(d));
+    for (std::size_t a = 0; a < d; ++a)
+      for (std::size_t b = 0; b < d; ++b) fisher->matrix[a][b] = F[a * d + b];
+  }
   return r;
 }
+}  // namespace
 
 // --- JSON -------------------------------------------------------------------------------------
 
@@ -472,6 +497,12 @@ RateStudyResult run_rate_study(const RateStudyOptions& o, const std::string& out
   if (failure) std::rethrow_exception(failure);
   out.cells = std::move(results);
   out.fits = fit_rates(o, out.cells);
+  RateCell fc = cells.front();
+  for (const auto& c : cells)
+    if (c.algorithm == fc.algorithm && c.seed_index == 0 &&
+        (c.agents < fc.agents || (c.agents == fc.agents && c.iterations > fc.iterations)))
+      fc = c;
+  out.fisher = fisher_at_end(o, fc);
   return out;
 }
 
@@ -550,6 +581,7 @@ json to_json(const RateStudyOptions& o, const RateStudyResult& r) {
   json j = {{"kind", "rate-study"}, {"claimed_exponent", kClaimedExponent}, {"study", study}, {"cells", json::array()},
             {"fits", json::array()}};
   for (const auto& c : r.cells) j["cells"].push_back(to_json(c));
+  j["fisher"] = {{"cell", r.fisher.cell.id()}, {"matrix", r.fisher.matrix}};
   for (const auto& f : r.fits)
     j["fits"].push_back({{"algorithm", to_string(f.algorithm)}, {"topology", f.topology}, {"kind", f.kind},
                          {"fixed", f.fixed}, {"points", f.points}, {"seeds", f.estimate.seeds},

@@ -181,9 +181,20 @@ struct RateFit {
 };
 std::vector<RateFit> fit_rates(const RateStudyOptions& o, const std::vector<CellResult>& cells);
 
+/// The exact horizon-averaged Fisher matrix F_0(theta_0^{T+1}) (`def fim`, dense d x d, index
+/// s*A + a) of agent 0's model at agent 0's final iterate of `cell` (the cell is rerun).
+struct FisherSnapshot {
+  RateCell cell;
+  std::vector<std::vector<double>> matrix;
+};
+FisherSnapshot fisher_at_end(const RateStudyOptions& o, const RateCell& cell);
+
 struct RateStudyResult {
   std::vector<CellResult> cells;  ///< enumerate_cells order
   std::vector<RateFit> fits;
+  /// F_0 at the end of the first algorithm's cell with the smallest n, the largest T, seed 0
+  /// (shown as a heat map by the report).
+  FisherSnapshot fisher;
   int cells_from_disk = 0;        ///< read back instead of computed
   int cells_recomputed_invalid = 0;  ///< a cell file was present but unreadable or of another study
 };
@@ -200,7 +211,8 @@ RateStudyResult run_rate_study(const RateStudyOptions& o, const std::string& out
 nlohmann::json study_fingerprint(const RateStudyOptions& o);
 nlohmann::json to_json(const CellResult& r);
 CellResult cell_from_json(const nlohmann::json& j);  ///< throws on a malformed cell
-/// rate.json: {"kind":"rate-study","claimed_exponent","study":{...},"cells":[...],"fits":[...]}.
+/// rate.json: {"kind":"rate-study","claimed_exponent","study":{...},"cells":[...],"fits":[...],
+/// "fisher":{"cell","matrix"}}.
 nlohmann::json to_json(const RateStudyOptions& o, const RateStudyResult& r);
 /// rate.csv: one row per cell.
 std::string to_csv(const RateStudyResult& r);
