@@ -1,7 +1,141 @@
+// The ascent group: Lemma `lemma ascent` (sum form, every prefix T), its step-size condition,
+// eq. `tmp 4`, every numbered step of its proof, the preconditioner bounds it uses and the small
+// facts of Section 4 (CHECKLIST 5.1, 5.2, 4.4), each checked on every built-in run and on the
+// runs of `ascent_condition_runs` (built here from ctx.seed), on which the lemma's condition
+// 0 < eta <= mu_F/(8L) holds: the suite's runs use eta = 0.05, thousands of times the bound.
+#include <map>
+#include <mutex>
+
+#include "ascent_terms.hpp"
+#include "mdnpg/core/graph.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
+#include "mdnpg/tabular/environments.hpp"
+#include "mdnpg/tabular/error.hpp"
+#include "mdnpg/tabular/random.hpp"
 
 namespace mdnpg::proofs_checks {
+namespace {
 
-std::vector<Statement> ascent_statements() { return {}; }
+Eigen::MatrixXd topology_W(const std::string& topology, int n, std::string& description) {
+  graph::TopologySpec spec;
+  spec.name = topology;
+  spec.num_agents = n;
+  const auto t = graph::make_topology(spec);
+  description = t.description;
+  return Eigen::MatrixXd(graph::mixing_matrix(t.graph, graph::parse_weight_scheme(*t.fixed_scheme)));
+}
+
+core::AgentModels small_garnets(int n, std::uint64_t seed) {
+  const tabular::GarnetOptions g{.num_states = 4, .num_actions = 2, .branching = 2, .gamma = 0.9, .horizon = 5};
+  core::AgentModels m;
+  for (int i = 0; i < n; ++i) {
+    auto gi = g;
+    gi.seed = derive_seed(seed, 7100 + static_cast<std::uint64_t>(i));
+    m.mdps.push_back(tabular::garnet(gi));
+  }
+  m.parametrization = tabular::SoftmaxParametrization::tabular(g.num_states, g.num_actions);
+  return m;
+}
+
+RunInstance condition_run(const std::string& topology, double damping, int T, std::uint64_t seed, bool exact_gradient = false) {
+  std::string graph_desc;
+  const auto W = topology_W(topology, 5, graph_desc);
+  core::MdnpgOptions o;
+  o.iterations = T;
+  o.preconditioner.damping = damping;
+  o.seed = derive_seed(seed, 7000);
+  if (exact_gradient) o.gradient = core::GradientSource::Exact;
+  auto models = small_garnets(5, seed);
+  // The paper's L depends only on the models (R, H, gamma) and G, M: read it from a shell instance.
+  RunInstance shell;
+  shell.models = models;
+  shell.W = W;
+  shell.options = o;
+  const auto c = paper_constants(shell);
+  o.step_size = c.mu_F / (8.0 * c.L);  // the largest step the lemma allows
+  Rng rng(derive_seed(seed, 7001));
+  std::vector<double> theta0(8);
+  for (auto& x : theta0) x = rng.uniform(-1.0, 1.0);
+  return make_run_instance(std::move(models), W, o, theta0,
+                           "5 garnets(S=4,A=2,b=2,H=5,gamma=0.9, seeds derive_seed(" + std::to_string(seed) + ", 7100+i)) on " + graph_desc +
+                               ", eta=mu_F/(8L)=" + format_value(o.step_size) + ", beta=" + format_value(o.momentum) +
+                               ", B=" + std::to_string(o.batch_size) + ", T=" + std::to_string(T) + ", eps=" + format_value(damping) +
+                               ", seed=" + std::to_string(o.seed) + ", theta0 ~ U[-1,1] (derive_seed(" + std::to_string(seed) + ", 7001))" +
+                               (exact_gradient ? ", EXACT gradients v_i^t = grad V_i(theta_i^t) (not the estimator of Algorithm 1; "
+                                                 "the proof of the lemma uses no property of v)"
+                                               : ""));
+}
+
+using RunCheck = std::vector<CheckResult> (*)(const RunInstance&, const PaperConstants&);
+
+Statement on_all_runs(std::string label, std::string reference, CheckKind kind, RunCheck f) {
+  return {std::move(label), std::move(reference), kind, [f](const SuiteContext& ctx) {
+            std::vector<CheckResult> all;
+            const auto& extra = ascent_condition_runs(ctx.suite, ctx.seed);
+            for (const auto* runs : {&ctx.runs, &extra})
+              for (const auto& r : *runs) {
+                auto res = f(r, paper_constants(r));
+                all.insert(all.end(), res.begin(), res.end());
+              }
+            return all;
+          }};
+}
+}  // namespace
+
+const std::vector<RunInstance>& ascent_condition_runs(const std::string& suite, std::uint64_t seed) {
+  static std::mutex mu;
+  static std::map<std::pair<std::string, std::uint64_t>, std::vector<RunInstance>> cache;
+  const std::lock_guard<std::mutex> lock(mu);
+  auto it = cache.find({suite, seed});
+  if (it != cache.end()) return it->second;
+  const int T = suite == "quick" ? 8 : suite == "full" ? 60 : 25;
+  std::vector<RunInstance> runs;
+  runs.push_back(condition_run("paper-ring", 0.1, T, seed));
+  runs.push_back(condition_run("paper-bipartite", 1.0, T, seed));
+  runs.push_back(condition_run("paper-ring", 0.1, T, seed, true));
+  return cache.emplace(std::pair{suite, seed}, std::move(runs)).first->second;
+}
+
+std::vector<Statement> ascent_statements() {
+  using K = CheckKind;
+  const K P = K::PathwiseInequality;
+  return {
+      on_all_runs("lemma ascent: step-size condition", "Lemma lemma ascent, hypothesis 0 < eta <= mu_F/(8L) (CHECKLIST 5.1)", K::Arithmetic,
+                  check_ascent_step_size),
+      on_all_runs("lemma ascent", "Lemma lemma ascent, sum form, every prefix T, telescoped V (CHECKLIST 5.1)", P, check_lemma_ascent),
+      on_all_runs("lemma ascent (outside its condition)", "Lemma lemma ascent evaluated where eta > mu_F/(8L) (informative)", P,
+                  check_lemma_ascent_outside),
+      on_all_runs("eq1", "proof of Lemma lemma ascent, eq. eq1: L-smoothness ascent (CHECKLIST 5.2)", P, check_eq1),
+      on_all_runs("tmp1", "proof of Lemma lemma ascent, eq. tmp1, per agent (CHECKLIST 5.2)", P, check_tmp1),
+      on_all_runs("tmp2", "proof of Lemma lemma ascent, eq. tmp2, per agent (CHECKLIST 5.2)", P, check_tmp2),
+      on_all_runs("eq2", "proof of Lemma lemma ascent, eq. eq2: the average of tmp2 (CHECKLIST 5.2)", P, check_eq2),
+      on_all_runs("ascent: eq (3) arithmetic", "proof of Lemma lemma ascent, eq. eq3 step (c) with gamma = mu_F/8 (CHECKLIST 5.2)",
+                  K::Arithmetic, check_eq3_arithmetic),
+      on_all_runs("eq3", "proof of Lemma lemma ascent, eq. eq3 (needs eta <= mu_F/(8L)) (CHECKLIST 5.2)", P, check_eq3),
+      on_all_runs("eq3 (outside its condition)", "eq. eq3 evaluated where eta > mu_F/(8L) (informative)", P, check_eq3_outside),
+      on_all_runs("ascent: H lower bound", "proof of Lemma lemma ascent, before eq4: (1/G^2)||x||^2 <= ||H x||^2 (CHECKLIST 5.2)", P,
+                  check_h_lower),
+      on_all_runs("ascent: H upper bound", "proof of Lemma lemma ascent, eq4 step (a): ||H x||^2 <= ||x||^2/mu_F^2 (CHECKLIST 5.2)", P,
+                  check_h_upper),
+      on_all_runs("ascent: d = H y", "Algorithm alg: moentum pg, d_i^t = H_i^t y_i^{t+1}, used in tmp1 (a) and eq4", K::Identity,
+                  check_d_equals_hy),
+      on_all_runs("eq4", "proof of Lemma lemma ascent, eq. eq4 (CHECKLIST 5.2)", P, check_eq4),
+      on_all_runs("eq5", "proof of Lemma lemma ascent, eq. eq5 = eq3 + eq4 (needs eta <= mu_F/(8L)) (CHECKLIST 5.2)", P, check_eq5),
+      on_all_runs("eq5 (outside its condition)", "eq. eq5 evaluated where eta > mu_F/(8L) (informative)", P, check_eq5_outside),
+      on_all_runs("ascent: eq (6) fact", "proof of Lemma lemma ascent, after eq6: ||grad V(thetabar) - gradbar V||^2 <= (L^2/n)||theta - 1 thetabar||^2",
+                  P, check_eq6_fact),
+      on_all_runs("eq6", "proof of Lemma lemma ascent, eq. eq6 (CHECKLIST 5.2)", P, check_eq6),
+      on_all_runs("tmp 3", "proof of Lemma lemma ascent, eq. tmp 3 (needs eta <= mu_F/(8L)) (CHECKLIST 5.2)", P, check_tmp3),
+      on_all_runs("tmp 3 (outside its condition)", "eq. tmp 3 evaluated where eta > mu_F/(8L) (informative)", P, check_tmp3_outside),
+      on_all_runs("tmp 4", "proof of Lemma lemma ascent, eq. tmp 4, per step (CHECKLIST 5.1)", P, check_tmp4),
+      on_all_runs("tmp 4 (outside its condition)", "eq. tmp 4 evaluated where eta > mu_F/(8L) (informative)", P, check_tmp4_outside),
+      on_all_runs("ascent: Jensen", "proof of Lemma lemma ascent, eq3 step (b): ||dbar||^2 <= ||d||^2/n (CHECKLIST 4.4)", P,
+                  [](const RunInstance& r, const PaperConstants&) { return check_jensen_dbar(r); }),
+      on_all_runs("ascent: norm of 1 (x) x", "Section 4: ||1_n (x) x||^2 = n||x||^2 (CHECKLIST 4.4)", K::Identity,
+                  [](const RunInstance& r, const PaperConstants&) { return check_ones_kron_norm(r); }),
+      on_all_runs("ascent: norm of I - J/n (x) I", "Section 4 / proof of Lemma errorX: ||I_nd - (J/n) (x) I_d||_2 = 1 (CHECKLIST 4.4)",
+                  K::Identity, [](const RunInstance& r, const PaperConstants&) { return check_centering_norm(r); }),
+  };
+}
 
 }  // namespace mdnpg::proofs_checks
