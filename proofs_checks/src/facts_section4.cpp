@@ -19,10 +19,10 @@ using namespace ascent_detail;
 constexpr double u = tol::kUnitRoundoff;
 }  // namespace
 
-std::vector<CheckResult> check_jensen_dbar(const RunInstance& r) {
+std::vector<CheckResult> check_jensen_dbar(const RunInstance& r, double n_claimed) {
   std::vector<CheckResult> out;
   for (const auto& st : r.states) {
-    const double n = static_cast<double>(st.d.cols());
+    const double n = n_claimed > 0 ? n_claimed : static_cast<double>(st.d.cols());
     out.push_back(check_le("ascent: Jensen", "||dbar^t||^2 <= ||d^t||^2/n", st.d.rowwise().mean().squaredNorm(), st.d.squaredNorm() / n, -1,
                            where(r, st.t)));
   }

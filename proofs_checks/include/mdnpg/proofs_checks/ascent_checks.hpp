@@ -84,8 +84,9 @@ std::vector<CheckResult> check_h_upper(const RunInstance& r, const PaperConstant
 /// (a) of `tmp1` and line 3 of `eq4` use).
 std::vector<CheckResult> check_d_equals_hy(const RunInstance& r, const PaperConstants& c);
 
-/// §4.4 `ascent: Jensen`: ||dbar^t||^2 <= ||d^t||^2/n, every t.
-std::vector<CheckResult> check_jensen_dbar(const RunInstance& r);
+/// §4.4 `ascent: Jensen`: ||dbar^t||^2 <= ||d^t||^2/n, every t; `n_claimed` > 0 replaces the
+/// divisor n (a wrong statement, for the negative control).
+std::vector<CheckResult> check_jensen_dbar(const RunInstance& r, double n_claimed = 0);
 /// §4.4 [ID] `ascent: norm of 1 (x) x`: ||1_copies (x) x||^2 = n_claimed ||x||^2 for one vector.
 CheckResult check_ones_kron_norm(const Eigen::VectorXd& x, int copies, int n_claimed, std::string witness);
 /// ... on thetabar^t, ybar^{t+1}, dbar^t of every t of a run (copies = n_claimed = n).
