@@ -2,7 +2,7 @@
 // CHECKLIST 5.2), each transcribed as printed, every t (and agent i where the step is per agent):
 //
 //   eq1   V(thetabar^{t+1}) >= V(thetabar^t) + eta <grad V(thetabar^t), dbar^t> - (L eta^2/2) ||dbar^t||^2
-//         checked as eta <grad V(thetabar^t), dbar^t> <= V(thetabar^{t+1}) - V(thetabar^t) + (L eta^2/2)||dbar^t||^2
+//         checked as eta <grad V(thetabar^t), dbar^t> - (V(thetabar^{t+1}) - V(thetabar^t)) <= (L eta^2/2)||dbar^t||^2
 //   tmp1  eta mu_F ||d_i||^2 <= eta/(2 mu_F) ||y_i^{t+1} - ybar^{t+1}||^2 + (eta mu_F/2) ||d_i||^2 + eta <vbar^t, d_i>
 //   tmp2  0 >= -eta <vbar, d_i> + (eta mu_F/2)||d_i||^2 - eta/(2 mu_F)||y_i - ybar||^2
 //         checked as (eta mu_F/2)||d_i||^2 <= eta <vbar, d_i> + eta/(2 mu_F)||y_i - ybar||^2
@@ -21,7 +21,8 @@
 //              + (eta mu_F/(8nG^2)) sum_i ||grad V(theta_i)||^2 - (5 eta/(4 n mu_F))||y - 1 ybar||^2
 //              - (41 L^2 eta/(4 n mu_F))||theta - 1 thetabar||^2                      [needs the condition]
 // Every inequality is checked in the form "positive terms <= positive terms" (moving the
-// negative ones across), so that lhs/rhs is a tightness ratio; the inequality is the same.
+// negative ones across; eq1 as remainder <= bound), so that lhs/rhs is a tightness ratio; the
+// inequality is the same.
 // grad V is the exact gradient of the global V = mean_j V_j; gradbar V(theta) = mean_i grad V_i(theta_i);
 // vbar^t is the mean of the run's v^t (= ybar^{t+1}, checked by `average tracking`).
 // Tolerances: ascent_terms.hpp (8 m u sum |terms|, plus 2 e_V where a difference of two V values
@@ -122,7 +123,9 @@ std::vector<CheckResult> check_eq1(const RunInstance& r, const PaperConstants& c
     // rounding, which moves both sides by at most (||grad V|| + L ||eta dbar||) (delta + 4u size).
     const double delta = s.mean_step_residual + 4 * u * s.mean_step_size;
     const double tol = ro.terms({lhs, s.V_next, s.V_t, q}) + 2 * ro.eV + (s.grad_at_mean_norm + c.L * eta * std::sqrt(s.dbar2)) * delta;
-    return le("eq1", "eta <grad V(thetabar^t), dbar^t> <= V(thetabar^{t+1}) - V(thetabar^t) + (L eta^2/2)||dbar^t||^2", lhs, dV + q, tol,
+    // Checked as "minus the second-order remainder <= its bound": the ratio is the tightness of
+    // the paper's L along the realised step (both sides of the printed form can be negative).
+    return le("eq1", "eta <grad V(thetabar^t), dbar^t> - (V(thetabar^{t+1}) - V(thetabar^t)) <= (L eta^2/2)||dbar^t||^2", lhs - dV, q, tol,
               where(r, s.t) + "; V(thetabar^{t+1}) - V(thetabar^t) = " + num(dV) + ", (L eta^2/2)||dbar||^2 = " + num(q));
   });
 }

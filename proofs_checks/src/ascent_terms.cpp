@@ -49,6 +49,9 @@ CheckResult le(std::string label, std::string equation, double lhs, double rhs, 
                CheckKind kind) {
   auto res = check_le(std::move(label), std::move(equation), lhs, rhs, tolerance, std::move(witness));
   res.kind = kind;
+  // A violation with rhs <= 0 < lhs has a negative ratio, which a summary's worst ratio would
+  // pass over: report it as an infinite ratio.
+  if (res.verdict == Verdict::Fails && rhs <= 0 && lhs > 0) res.ratio = INFINITY;
   return res;
 }
 
