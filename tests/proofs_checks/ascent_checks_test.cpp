@@ -99,7 +99,34 @@ TEST(AscentChecksTest, FindingTheLemmaIsVacuousOnAlgorithmOneRuns) {
     if (r.options.gradient != core::GradientSource::Reinforce) continue;
     const auto s = summarize(check_lemma_ascent(r, paper_constants(r)));
     EXPECT_LT(s.worst_ratio, 1e-2) << s.worst.witness;
+    std::cout << "[ascent] lemma worst: lhs " << s.worst.lhs << " rhs " << s.worst.rhs << " " << s.worst.witness << "\n";
   }
+}
+
+TEST(AscentChecksTest, FindingARowStochasticOnlyWDoesNotBreakTheStepsNumerically) {
+  // The proof uses ybar^{t+1} = vbar^t (needs 1^T W = 1^T, Assumption `assumption 6`, which the
+  // lemma does not list). With a W whose columns do not sum to 1 the identity is false, but the
+  // slack of tmp1 .. the lemma is too large for it to show: finding, asserted.
+  core::AgentModels m;
+  for (int i = 0; i < 5; ++i) m.mdps.push_back(test::random_tiny_mdp(500 + static_cast<std::uint64_t>(i), {.S = 3, .A = 2, .H = 4, .gamma = 0.9}));
+  m.parametrization = tabular::SoftmaxParametrization::tabular(3, 2);
+  core::MdnpgOptions o;
+  o.iterations = 10;
+  o.seed = 11;
+  o.preconditioner.damping = 0.1;
+  Eigen::MatrixXd W = test::ring_W(5);
+  W.row(0) << 0.8, 0.2, 0, 0, 0;
+  RunInstance shell;
+  shell.models = m;
+  shell.W = W;
+  shell.options = o;
+  const auto c0 = paper_constants(shell);
+  o.step_size = c0.mu_F / (8 * c0.L);
+  const auto r = make_run_instance(m, W, o, test::random_theta(4, 6), "row-stochastic-only W");
+  EXPECT_GT(summarize(check_average_tracking(r)).violations, 0);  // ybar^{t+1} != vbar^t
+  const auto c = paper_constants(r);
+  for (auto f : {check_tmp1, check_tmp2, check_eq2, check_eq3, check_eq4, check_eq5, check_tmp3, check_tmp4, check_lemma_ascent})
+    EXPECT_EQ(summarize(f(r, c)).violations, 0);
 }
 
 TEST(AscentChecksTest, OutsideTheConditionTheLemmaIsNotApplicableButItsInequalityIsReported) {
