@@ -55,7 +55,7 @@ std::vector<CheckResult> eq3(const RunInstance& r, const PaperConstants& c, cons
     const double r1 = s.V_next - s.V_t, r2 = 4 * eta / mu * s.err_mean2, r3 = eta / (2 * s.n * mu) * s.y_cons;
     return le(label,
               "(eta mu_F/(8n))||d||^2 + (eta mu_F/(4n))||d||^2 <= V(thetabar^{t+1}) - V(thetabar^t) + (4 eta/mu_F)||grad V(thetabar) - vbar||^2 + eta/(2n mu_F)||y - 1 ybar||^2",
-              l1 + l2, r1 + r2 + r3, ro.terms({l1, l2, s.V_next, s.V_t, r2, r3}) + 2 * ro.eV,
+              l1 + l2, r1 + r2 + r3, ro.terms({l1, l2, s.V_next, s.V_t, r2, r3}) + 2 * ro.eV + 4 * eta / mu * s.e_err_mean2,
               where(r, s.t) + "; V(thetabar^{t+1}) - V(thetabar^t) = " + num(r1));
   });
 }
@@ -66,10 +66,10 @@ std::vector<CheckResult> eq5(const RunInstance& r, const PaperConstants& c, cons
   return per_step(r, [&](const StepTerms& s) {
     const double l1 = eta * mu / (8 * s.n) * s.d2, l2 = eta * mu / (8 * s.n * G2) * s.sum_grad2;
     const double r1 = s.V_next - s.V_t, r2 = 19 * eta / (4 * mu) * s.err_mean2, r3 = 5 * eta / (4 * s.n * mu) * s.y_cons,
-                 r4 = 3 * L2 * eta / (4 * s.n * mu) * s.theta_cons;
+                 r4 = 3 * L2 * eta / (4 * s.n * mu) * s.theta_cons, e2 = 19 * eta / (4 * mu) * s.e_err_mean2;
     return le(label,
               "(eta mu_F/(8n))||d||^2 + (eta mu_F/(8nG^2)) sum_i ||grad V(theta_i)||^2 <= V(thetabar^{t+1}) - V(thetabar^t) + (19 eta/(4mu_F))||grad V(thetabar) - vbar||^2 + (5eta/(4n mu_F))||y - 1 ybar||^2 + (3L^2 eta/(4n mu_F))||theta - 1 thetabar||^2",
-              l1 + l2, r1 + r2 + r3 + r4, ro.terms({l1, l2, s.V_next, s.V_t, r2, r3, r4}) + 2 * ro.eV,
+              l1 + l2, r1 + r2 + r3 + r4, ro.terms({l1, l2, s.V_next, s.V_t, r2, r3, r4}) + 2 * ro.eV + e2,
               where(r, s.t) + "; V(thetabar^{t+1}) - V(thetabar^t) = " + num(r1));
   });
 }
@@ -80,10 +80,10 @@ std::vector<CheckResult> tmp3(const RunInstance& r, const PaperConstants& c, con
   return per_step(r, [&](const StepTerms& s) {
     const double l1 = eta * mu / (8 * s.n) * s.d2, l2 = eta * mu / (8 * s.n * G2) * s.sum_grad2;
     const double r1 = s.V_next - s.V_t, r2 = 19 * eta / (2 * mu) * s.err_bar2, r3 = 5 * eta / (4 * s.n * mu) * s.y_cons,
-                 r4 = 41 * L2 * eta / (4 * s.n * mu) * s.theta_cons;
+                 r4 = 41 * L2 * eta / (4 * s.n * mu) * s.theta_cons, e2 = 19 * eta / (2 * mu) * s.e_err_bar2;
     return le(label,
               "(eta mu_F/(8n))||d||^2 + (eta mu_F/(8nG^2)) sum_i ||grad V(theta_i)||^2 <= V(thetabar^{t+1}) - V(thetabar^t) + (19 eta/(2mu_F))||gradbar V(theta) - vbar||^2 + (5eta/(4n mu_F))||y - 1 ybar||^2 + (41L^2 eta/(4n mu_F))||theta - 1 thetabar||^2",
-              l1 + l2, r1 + r2 + r3 + r4, ro.terms({l1, l2, s.V_next, s.V_t, r2, r3, r4}) + 2 * ro.eV,
+              l1 + l2, r1 + r2 + r3 + r4, ro.terms({l1, l2, s.V_next, s.V_t, r2, r3, r4}) + 2 * ro.eV + e2,
               where(r, s.t) + "; V(thetabar^{t+1}) - V(thetabar^t) = " + num(r1));
   });
 }
@@ -169,7 +169,7 @@ std::vector<CheckResult> check_eq4(const RunInstance& r, const PaperConstants& c
                  r4 = 3 * L2 * eta / (4 * s.n * mu) * s.theta_cons;
     return le("eq4",
               "(eta mu_F/(8nG^2)) sum_i ||grad V(theta_i)||^2 <= (eta mu_F/(4n))||d||^2 + (3eta/(4n mu_F))||y - 1 ybar||^2 + (3eta/(4mu_F))||vbar - grad V(thetabar)||^2 + (3L^2 eta/(4n mu_F))||theta - 1 thetabar||^2",
-              lhs, r1 + r2 + r3 + r4, ro.terms({lhs, r1, r2, r3, r4}), where(r, s.t));
+              lhs, r1 + r2 + r3 + r4, ro.terms({lhs, r1, r2, r3, r4}) + 3 * eta / (4 * mu) * s.e_err_mean2, where(r, s.t));
   });
 }
 
@@ -186,7 +186,7 @@ std::vector<CheckResult> check_eq6(const RunInstance& r, const PaperConstants& c
   return per_step(r, [&](const StepTerms& s) {
     const double a = 2 * L2 / s.n * s.theta_cons, b = 2 * s.err_bar2;
     return le("eq6", "||grad V(thetabar) - vbar||^2 <= (2L^2/n)||theta - 1 thetabar||^2 + 2||gradbar V(theta) - vbar||^2",
-              s.err_mean2, a + b, ro.terms({s.err_mean2, a, b}), where(r, s.t));
+              s.err_mean2, a + b, ro.terms({s.err_mean2, a, b}) + s.e_err_mean2 + 2 * s.e_err_bar2, where(r, s.t));
   });
 }
 
@@ -195,11 +195,9 @@ std::vector<CheckResult> check_eq6_fact(const RunInstance& r, const PaperConstan
   const double L2 = c.L * c.L;
   return per_step(r, [&](const StepTerms& s) {
     const double rhs = L2 / s.n * s.theta_cons;
-    // lhs is the squared norm of a difference of two exact gradients, each within m u ||.|| of its
-    // exact value: ||a - b + e||^2 with ||e|| <= eps differs from ||a - b||^2 by <= 2 ||a - b|| eps + eps^2.
-    const double eps = ro.m * u * (s.grad_at_mean_norm + s.gradbar_norm);
+    // lhs is the squared norm of a difference of two exact gradients (allowance e_gap, ascent_terms.hpp).
     return le("ascent: eq (6) fact", "||grad V(thetabar) - gradbar V(theta)||^2 <= (L^2/n)||theta - 1 thetabar||^2", s.gap_mean_bar2,
-              rhs, ro.terms({s.gap_mean_bar2, rhs}) + 2 * std::sqrt(s.gap_mean_bar2) * eps + eps * eps, where(r, s.t));
+              rhs, ro.terms({s.gap_mean_bar2, rhs}) + s.e_gap, where(r, s.t));
   });
 }
 

@@ -61,16 +61,21 @@ double Rounding::terms(std::initializer_list<double> ts) const {
   return 8.0 * m * tol::kUnitRoundoff * s;
 }
 
-Rounding rounding(const RunInstance& r, const PaperConstants& c) {
-  Rounding ro;
-  const double d = r.models.parametrization->num_params();
-  int S = 0, A = 0;
+double operation_count(const RunInstance& r) {
+  const double d = r.models.parametrization->num_params(), n = static_cast<double>(r.W.rows());
+  int S = 0, A = 0, H = 0;
   for (const auto& mdp : r.models.mdps) {
     S = std::max(S, mdp.num_states());
     A = std::max(A, mdp.num_actions());
+    H = std::max(H, mdp.horizon());
   }
   const double T = static_cast<double>(r.states.size());
-  ro.m = c.H * (static_cast<double>(S) * A + S + 4) + c.n * d + T + 8;
+  return H * (static_cast<double>(S) * A + S + 4) + n * d + T + 8;
+}
+
+Rounding rounding(const RunInstance& r, const PaperConstants& c) {
+  Rounding ro;
+  ro.m = operation_count(r);
   ro.eV = ro.m * tol::kUnitRoundoff * c.R * c.H;
   return ro;
 }
@@ -107,6 +112,14 @@ StepTerms step_terms(const RunInstance& r, std::size_t k) {
   s.gradbar_norm = gradbar.norm();
   s.mean_step_residual = (theta_bar_next - theta_bar - eta * dbar).norm();
   s.mean_step_size = theta_bar.norm() + theta_bar_next.norm();
+  const double m = operation_count(r), vn = vbar.norm();
+  const auto allowance = [&](double d2, double scale) {
+    const double e = m * tol::kUnitRoundoff * scale;
+    return 2 * std::sqrt(d2) * e + e * e;
+  };
+  s.e_err_bar2 = allowance(s.err_bar2, s.gradbar_norm + vn);
+  s.e_err_mean2 = allowance(s.err_mean2, s.grad_at_mean_norm + vn);
+  s.e_gap = allowance(s.gap_mean_bar2, s.grad_at_mean_norm + s.gradbar_norm);
   return s;
 }
 

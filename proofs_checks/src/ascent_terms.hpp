@@ -29,6 +29,11 @@ struct StepTerms {
   double gradbar_norm = 0;      ///< ||gradbar V(theta^t)||
   double mean_step_residual = 0;  ///< ||thetabar^{t+1} - thetabar^t - eta dbar^t|| (0 in exact arithmetic)
   double mean_step_size = 0;    ///< ||thetabar^t|| + ||thetabar^{t+1}|| (scale of that residual's rounding)
+  /// Absolute rounding allowances of err_bar2, err_mean2, gap_mean_bar2: each is ||a - b||^2 of two
+  /// computed vectors, each within eps = m u (||a|| + ||b||) of its exact value, so the computed
+  /// value is within 2 ||a - b|| eps + eps^2 of the exact one (this matters when a and b agree
+  /// mathematically, e.g. at t = 0 with exact gradients, where the squared norm is rounding only).
+  double e_err_bar2 = 0, e_err_mean2 = 0, e_gap = 0;
 };
 StepTerms step_terms(const RunInstance& r, std::size_t k);
 
@@ -44,6 +49,8 @@ struct Rounding {
   double terms(std::initializer_list<double> ts) const;  ///< 8 m u sum |t|
 };
 Rounding rounding(const RunInstance& r, const PaperConstants& c);
+/// The operation count m of `Rounding` (from the run's models, n, d and T).
+double operation_count(const RunInstance& r);
 
 /// "<description>; t = <t>" (or "T = <t>" for prefix sums).
 std::string where(const RunInstance& r, int t, const char* index = "t");

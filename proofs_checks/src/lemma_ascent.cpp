@@ -17,8 +17,9 @@
 // The condition is checked separately ([ARITH] `lemma ascent: step-size condition`); where it
 // fails the lemma is NotApplicable, and `lemma ascent (outside its condition)` reports whether the
 // inequality holds anyway on that run.
-// Tolerance: 8 m u sum |terms| + 2 (8 G^2/(eta mu_F)) e_V (ascent_terms.hpp: the rounding of the
-// exact quantities and of the two V values the first term multiplies by 8 G^2/(eta mu_F)).
+// Tolerance: 8 m u sum |terms| + 2 (8 G^2/(eta mu_F)) e_V + (76 G^2/mu_F^2) sum e_err_bar2
+// (ascent_terms.hpp: the rounding of the exact quantities, of the two V values the first term
+// multiplies by 8 G^2/(eta mu_F), and of the squared differences ||gradbar V - vbar||^2).
 // Can show: a violation on a realised path (it is pathwise: no expectation). Cannot show: the
 // statement for Delta itself (V* is not computed here; the telescoped value is sharper).
 #include "ascent_terms.hpp"
@@ -37,12 +38,12 @@ const char* kTmp4Eq =
 /// The right-hand side of tmp 4 / the lemma from its five ingredients, and the check.
 CheckResult ascent_result(const std::string& label, const char* equation, const PaperConstants& c, double eta, double n,
                           double lhs, double dV, double sum_d2, double sum_err, double sum_y, double sum_theta,
-                          const Rounding& ro, const std::string& w) {
+                          double sum_err_allowance, const Rounding& ro, const std::string& w) {
   const double G2 = c.G * c.G, m2 = c.mu_F * c.mu_F, kV = 8 * G2 / (eta * c.mu_F);
   const double a1 = kV * dV, a2 = -G2 / n * sum_d2, a3 = 76 * G2 / m2 * sum_err, a4 = 10 * G2 / (n * m2) * sum_y,
                a5 = 82 * G2 * c.L * c.L / (n * m2) * sum_theta;
   const double rhs = a1 + a2 + a3 + a4 + a5;
-  const double tol = ro.terms({lhs, a1, a2, a3, a4, a5}) + 2 * std::abs(kV) * ro.eV;
+  const double tol = ro.terms({lhs, a1, a2, a3, a4, a5}) + 2 * std::abs(kV) * ro.eV + 76 * G2 / m2 * sum_err_allowance;
   return le(label, equation, lhs, rhs, tol,
             w + "; rhs terms: 8G^2 dV/(eta mu_F) = " + num(a1) + " (dV = " + num(dV) + "), -G^2/n ||d||^2 = " + num(a2) +
                 ", 76G^2/mu^2 err = " + num(a3) + ", 10G^2/(n mu^2) ||y-1ybar||^2 = " + num(a4) +
@@ -53,7 +54,7 @@ std::vector<CheckResult> lemma_sum(const RunInstance& r, const PaperConstants& c
   std::vector<CheckResult> out;
   const auto ro = rounding(r, c);
   const double eta = r.options.step_size, n = static_cast<double>(r.W.rows());
-  double lhs = 0, sd = 0, se = 0, sy = 0, sth = 0;
+  double lhs = 0, sd = 0, se = 0, sy = 0, sth = 0, sea = 0;
   const double V0 = r.records.at(0).value_at_mean;
   for (std::size_t k = 0; k < r.states.size(); ++k) {
     const auto s = step_terms(r, k);
@@ -62,7 +63,8 @@ std::vector<CheckResult> lemma_sum(const RunInstance& r, const PaperConstants& c
     se += s.err_bar2;
     sy += s.y_cons;
     sth += s.theta_cons;
-    out.push_back(ascent_result(label, kLemmaEq, c, eta, n, lhs, s.V_next - V0, sd, se, sy, sth, ro, where(r, s.t, "T")));
+    sea += s.e_err_bar2;
+    out.push_back(ascent_result(label, kLemmaEq, c, eta, n, lhs, s.V_next - V0, sd, se, sy, sth, sea, ro, where(r, s.t, "T")));
   }
   return out;
 }
@@ -74,7 +76,7 @@ std::vector<CheckResult> tmp4(const RunInstance& r, const PaperConstants& c, con
   for (std::size_t k = 0; k < r.states.size(); ++k) {
     const auto s = step_terms(r, k);
     out.push_back(ascent_result(label, kTmp4Eq, c, eta, n, s.mean_grad2, s.V_next - s.V_t, s.d2, s.err_bar2, s.y_cons,
-                                s.theta_cons, ro, where(r, s.t)));
+                                s.theta_cons, s.e_err_bar2, ro, where(r, s.t)));
   }
   return out;
 }
