@@ -63,6 +63,14 @@ CheckResult not_applicable(std::string label, std::string equation, CheckKind ki
 CheckResult le(std::string label, std::string equation, double lhs, double rhs, double tolerance, std::string witness,
                CheckKind kind = CheckKind::PathwiseInequality);
 
+/// f(step_terms(r, k)) for every state k.
+template <class F>
+std::vector<CheckResult> per_step(const RunInstance& r, F f) {
+  std::vector<CheckResult> out;
+  for (std::size_t k = 0; k < r.states.size(); ++k) out.push_back(f(step_terms(r, k)));
+  return out;
+}
+
 /// Runs `eval` (which evaluates the inequality, label as given) when the step-size condition
 /// holds; otherwise one NotApplicable result per evaluation point (same label, the condition's
 /// witness). `outside` = true: the reverse (evaluates under "<label> (outside its condition)"

@@ -10,8 +10,10 @@
 // it they return NotApplicable under their label, and the `..._outside` variants evaluate the
 // same inequality anyway under the label "<label> (outside its condition)" (informative: a
 // pathwise inequality may hold beyond the condition of its proof).
-// Files: lemma_ascent.cpp (lemma ascent, tmp 4, condition), ascent_steps.cpp (eq1 .. tmp 3),
-// bound_h_ascent.cpp (H bounds, d = H y), facts_section4.cpp (the §4.4 facts).
+// Files (src/): lemma_ascent.cpp (lemma ascent, tmp 4, the condition), step_eq1.cpp,
+// step_tmp1_tmp2.cpp, step_eq2.cpp, step_eq3.cpp (with its arithmetic), step_eq4.cpp, step_eq5.cpp,
+// step_eq6.cpp (with its fact), step_tmp_3.cpp, bound_h_ascent.cpp (H bounds, d = H y),
+// facts_section4.cpp (the §4.4 facts); ascent_terms.hpp/.cpp (shared per-step quantities, tolerances).
 #pragma once
 
 #include <cstdint>
