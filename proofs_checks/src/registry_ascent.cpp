@@ -109,7 +109,7 @@ std::vector<Statement> ascent_statements() {
       on_all_runs("tmp1", "proof of Lemma lemma ascent, eq. tmp1, per agent (CHECKLIST 5.2)", P, check_tmp1),
       on_all_runs("tmp2", "proof of Lemma lemma ascent, eq. tmp2, per agent (CHECKLIST 5.2)", P, check_tmp2),
       on_all_runs("eq2", "proof of Lemma lemma ascent, eq. eq2: the average of tmp2 (CHECKLIST 5.2)", P, check_eq2),
-      on_all_runs("ascent: eq (3) arithmetic", "proof of Lemma lemma ascent, eq. eq3 step (c) with gamma = mu_F/8 (CHECKLIST 5.2)",
+      on_all_runs("ascent: eq (3) step (c) condition", "proof of Lemma lemma ascent, eq. eq3 step (c) with gamma = mu_F/8 (CHECKLIST 5.2)",
                   K::Arithmetic, check_eq3_arithmetic),
       on_all_runs("eq3", "proof of Lemma lemma ascent, eq. eq3 (needs eta <= mu_F/(8L)) (CHECKLIST 5.2)", P, check_eq3),
       on_all_runs("eq3 (outside its condition)", "eq. eq3 evaluated where eta > mu_F/(8L) (informative)", P, check_eq3_outside),

@@ -17,7 +17,7 @@ void append(std::vector<CheckResult>& all, std::vector<CheckResult> r) { all.ins
 /// new runs' own constants.
 Ensemble inside_conditions(const Ensemble& base) {
   const auto& r0 = base.runs.front();
-  const auto k = theorem_constants(paper_constants(r0), r0, delta_upper_crude(r0), false);
+  const auto k = theorem_constants(paper_constants(r0), r0, delta_upper_bound(r0), false);
   Ensemble e;
   auto o = r0.options;
   o.step_size = 0.5 * k.eta_max;
@@ -50,7 +50,7 @@ std::vector<Statement> theorem_statements() {
        CheckKind::Arithmetic,
        [](const SuiteContext& ctx) {
          return per_run(ctx, [](const RunInstance& r, const PaperConstants& c) {
-           return check_theorem_invoked_conditions(theorem_constants(c, r, delta_upper_crude(r), true), r.description);
+           return check_theorem_invoked_conditions(theorem_constants(c, r, delta_upper_bound(r), true), r.description);
          });
        }},
       {"main result: invoked conditions",
@@ -58,7 +58,7 @@ std::vector<Statement> theorem_statements() {
        CheckKind::Arithmetic,
        [](const SuiteContext& ctx) {
          return per_run(ctx, [](const RunInstance& r, const PaperConstants& c) {
-           return check_theorem_invoked_conditions(theorem_constants(c, r, delta_upper_crude(r), false), r.description);
+           return check_theorem_invoked_conditions(theorem_constants(c, r, delta_upper_bound(r), false), r.description);
          });
        }},
       {"main result", "Theorem main result, inside its conditions (CHECKLIST 10.2)", CheckKind::MonteCarloInequality,
@@ -79,7 +79,7 @@ std::vector<Statement> theorem_statements() {
        CheckKind::Arithmetic,
        [](const SuiteContext& ctx) {
          const auto& r = ctx.runs.front();
-         const auto k = theorem_constants(paper_constants(r), r, delta_upper_crude(r), false);
+         const auto k = theorem_constants(paper_constants(r), r, delta_upper_bound(r), false);
          std::vector<CheckResult> all;
          append(all, check_steady_state_decreases_in_n("ring W = (I + A)/3", rho_ring, 32, k.nubar2, k.kappa_F));
          append(all, check_steady_state_decreases_in_n("complete graph W = J/n", rho_complete, 32, k.nubar2, k.kappa_F));
@@ -89,21 +89,21 @@ std::vector<Statement> theorem_statements() {
        CheckKind::Arithmetic,
        [](const SuiteContext& ctx) {
          return per_run(ctx, [](const RunInstance& r, const PaperConstants& c) {
-           return check_corollary_conditions(theorem_constants(c, r, delta_upper_crude(r), false), r.description);
+           return check_corollary_conditions(theorem_constants(c, r, delta_upper_bound(r), false), r.description);
          });
        }},
       {"corollary", "Corollary corollary: the Theorem's bound at its choices is below the printed bound (CHECKLIST 10.4)",
        CheckKind::Arithmetic,
        [](const SuiteContext& ctx) {
          return per_run(ctx, [](const RunInstance& r, const PaperConstants& c) {
-           return check_corollary_bound(theorem_constants(c, r, delta_upper_crude(r), false), r.description, true);
+           return check_corollary_bound(theorem_constants(c, r, delta_upper_bound(r), false), r.description, true);
          });
        }},
       {"corollary (first term with Phi^2)",
        "Corollary corollary with the first term 8 Delta kappa^3 sqrt(L^2 + Phi^2) that its eta gives", CheckKind::Arithmetic,
        [](const SuiteContext& ctx) {
          return per_run(ctx, [](const RunInstance& r, const PaperConstants& c) {
-           return check_corollary_bound(theorem_constants(c, r, delta_upper_crude(r), false), r.description, false);
+           return check_corollary_bound(theorem_constants(c, r, delta_upper_bound(r), false), r.description, false);
          });
        }},
       {"remark: linear speedup", "Remark after Corollary corollary: the algebra behind O((nT)^{-2/3}) and O(n^{-1} eps^{-3}) (CHECKLIST 10.5)",

@@ -38,7 +38,7 @@ std::vector<CheckResult> check_eq3_arithmetic(const RunInstance& r, const PaperC
   const double lhs = eta * mu / (8 * n), rhs = (a - b - q) / (4 * n);
   // Floating constants: each side a few rounded operations on terms of size |a|, |b|, |q| (at
   // eta = mu_F/(8L) exactly the two sides are equal, so rounding must not decide): 8 u sum / (4n).
-  return {le("ascent: eq (3) arithmetic", "(eta mu_F - 2 gamma eta - 2 L eta^2)/(4n) >= eta mu_F/(8n) with gamma = mu_F/8",
+  return {le("ascent: eq (3) step (c) condition", "(eta mu_F - 2 gamma eta - 2 L eta^2)/(4n) >= eta mu_F/(8n) with gamma = mu_F/8",
              lhs, rhs, 8 * u * (a + b + q) / (4 * n), r.description + "; " + ascent_condition(r, c).witness, CheckKind::Arithmetic)};
 }
 

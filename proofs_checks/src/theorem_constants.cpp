@@ -36,15 +36,7 @@ double TheoremConstants::bound(double eta, double beta, double B, double T) cons
   return s;
 }
 
-double delta_upper_crude(const RunInstance& r) {
-  double vmax = 0;
-  for (const auto& m : r.models.mdps) {
-    const auto range = m.reward_range();
-    const double R = std::max(std::abs(range.min), std::abs(range.max));
-    vmax += R * (1 - std::pow(m.gamma(), m.horizon())) / (1 - m.gamma()) / static_cast<double>(r.models.mdps.size());
-  }
-  return vmax - r.records.front().value_at_mean;
-}
+double delta_upper_bound(const RunInstance& r) { return delta_bracket(r).delta_upper; }
 
 TheoremConstants theorem_constants(const PaperConstants& c, const RunInstance& r, double delta_upper, bool global) {
   TheoremConstants k;

@@ -61,7 +61,7 @@ std::vector<CheckResult> check_theorem_bound(const Ensemble& e, const std::strin
   c.C_omega2 = c.H * (2.0 * c.H * c.G + c.M) * (c.W_omega_path + 1);
   c.Phi2 = c.L_g * c.L_g + c.C_g * c.C_g * c.C_omega2;
   const auto& r0 = e.runs.front();
-  const auto k = theorem_constants(c, r0, delta_upper_crude(r0), false);
+  const auto k = theorem_constants(c, r0, delta_upper_bound(r0), false);
   const double eta = r0.options.step_size, beta = r0.options.momentum;
   const int B = r0.options.batch_size, T = r0.options.iterations;
   const std::string w = e.description + "; eta=" + format_value(eta) + " (eta_max " + format_value(k.eta_max) + "), beta=" +

@@ -61,12 +61,12 @@ TEST(TheoremChecksTest, BoundTermsMatchTheTheoremByHand) {
 TEST(TheoremChecksTest, ConditionsGlobalFormAdmitNoStepSize) {
   const auto r = tiny_run(0.05, 0.2, 1);
   const auto c = paper_constants(r);
-  const auto global = theorem_constants(c, r, delta_upper_crude(r), true);
+  const auto global = theorem_constants(c, r, delta_upper_bound(r), true);
   EXPECT_TRUE(std::isinf(global.Phi2));  // W_omega = +inf
   const auto g = check_theorem_invoked_conditions(global, "tiny");
   ASSERT_EQ(g.size(), 1u);
   EXPECT_EQ(g[0].verdict, Verdict::Fails);  // finding: no eta > 0 satisfies the Theorem with the paper's constants
-  const auto local = theorem_constants(c, r, delta_upper_crude(r), false);
+  const auto local = theorem_constants(c, r, delta_upper_bound(r), false);
   EXPECT_GT(local.eta_max, 0.0);
   for (const auto& x : check_theorem_invoked_conditions(local, "tiny")) EXPECT_EQ(x.verdict, Verdict::Holds) << x.equation;
   // Negative control: a kappa_F far below 1 (impossible: G >= mu_F) makes the Theorem's bound
@@ -136,7 +136,7 @@ TEST(TheoremChecksTest, LinearSpeedupAlgebra) {
 TEST(TheoremChecksTest, TheoremBoundOnAnEnsemble) {
   // Inside the conditions: eta = eta_max/2 from a pilot, beta = 1/(2n).
   const auto pilot = tiny_run(0.05, 0.2, 1);
-  const auto k = theorem_constants(paper_constants(pilot), pilot, delta_upper_crude(pilot), false);
+  const auto k = theorem_constants(paper_constants(pilot), pilot, delta_upper_bound(pilot), false);
   Ensemble e;
   e.description = "tiny";
   for (std::uint64_t s = 0; s < 4; ++s) e.runs.push_back(tiny_run(0.5 * k.eta_max, 0.5 / 3, s));

@@ -131,7 +131,7 @@ Command make_check_command() {
       json per_run = {{"run", r.description}, {"forms", json::array()}};
       if (constants) text << "constants of " << printable(r.description) << "\n";
       for (bool global : {true, false}) {
-        const auto jc = constants_json(theorem_constants(pc, r, delta_upper_crude(r), global), r);
+        const auto jc = constants_json(theorem_constants(pc, r, delta_upper_bound(r), global), r);
         if (constants) print_constants(text, jc);
         per_run["forms"].push_back(jc);
       }

@@ -58,7 +58,7 @@ std::vector<CheckResult> check_tmp1(const RunInstance& r, const PaperConstants& 
 std::vector<CheckResult> check_tmp2(const RunInstance& r, const PaperConstants& c);
 /// `eq2`: eta mu_F/(2n) ||d||^2 <= eta <vbar, dbar> + eta/(2 n mu_F) ||y - 1 ybar||^2 (the average of tmp2).
 std::vector<CheckResult> check_eq2(const RunInstance& r, const PaperConstants& c);
-/// [ARITH] `ascent: eq (3) arithmetic`: with gamma = mu_F/8, (eta mu_F - 2 gamma eta - 2 L eta^2)/(4n) >= eta mu_F/(8n).
+/// [ARITH] `ascent: eq (3) step (c) condition`: with gamma = mu_F/8, (eta mu_F - 2 gamma eta - 2 L eta^2)/(4n) >= eta mu_F/(8n).
 std::vector<CheckResult> check_eq3_arithmetic(const RunInstance& r, const PaperConstants& c);
 /// `eq3` (needs the condition) and its outside variant.
 std::vector<CheckResult> check_eq3(const RunInstance& r, const PaperConstants& c);

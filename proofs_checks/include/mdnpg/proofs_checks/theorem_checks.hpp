@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "mdnpg/proofs_checks/assumption_checks.hpp"
 #include "mdnpg/proofs_checks/check_result.hpp"
 #include "mdnpg/proofs_checks/instance.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
@@ -43,9 +44,9 @@ struct TheoremConstants {
 /// The constants of a run in the two forms. delta_upper: an upper bound on Delta (B13).
 TheoremConstants theorem_constants(const PaperConstants& c, const RunInstance& r, double delta_upper, bool global);
 
-/// A valid upper bound on Delta = V* - V(thetabar^0): V* <= (1/n) sum_i R_i (1 - gamma_i^H)/(1 - gamma_i)
-/// (rewards bounded by R = max |r|) minus the exact V(thetabar^0).
-double delta_upper_crude(const RunInstance& r);
+/// The upper end of the bracket on Delta = V* - V(thetabar^0) (B13, `delta_bracket` of the
+/// assumption checks): the non-stationary DP optimum, which keeps the Theorem's bound valid.
+double delta_upper_bound(const RunInstance& r);
 
 /// The Corollary's parameter choices for (n, T): eta = mu_F n^{2/3} / (kappa_F sqrt(L^2 + Phi^2) T^{1/3}),
 /// beta = n^{1/3} / T^{2/3}, B = ceil(T^{1/3} / n^{2/3}).
