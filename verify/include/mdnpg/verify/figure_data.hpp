@@ -1,0 +1,40 @@
+// Figure data of the demos (and later reports): the pinned generic JSON formats that the report
+// module renders with gnuplot.
+//   curve figure: {"kind":"figure","id","title","x_label","y_label","log_x","log_y",
+//                  "series":[{"name","x","mean","lo","hi"}],"notes"}  (lo = hi = mean: no band)
+//   matrix:       {"kind":"matrix","id","title","rows","cols","values":[[...]],"notes"}
+// Non-finite numbers are written as JSON null.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mdnpg::verify {
+
+struct Series {
+  std::string name;
+  std::vector<double> x, mean;
+  std::vector<double> lo, hi;  ///< empty: no band (written as copies of mean)
+};
+
+struct Figure {
+  std::string id, title, x_label, y_label;
+  bool log_x = false, log_y = false;
+  std::vector<Series> series;
+  std::string notes;
+};
+
+struct MatrixFigure {
+  std::string id, title;
+  int rows = 0, cols = 0;
+  std::vector<double> values;  ///< row-major, rows * cols
+  std::string notes;
+};
+
+/// The JSON text of a figure (one line per series is not promised; it is one JSON document).
+/// Throws std::invalid_argument when a series' x, mean, lo, hi lengths differ or a matrix's
+/// values do not have rows * cols entries.
+std::string figure_json(const Figure& f);
+std::string matrix_json(const MatrixFigure& m);
+
+}  // namespace mdnpg::verify
