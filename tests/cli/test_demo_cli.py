@@ -60,6 +60,21 @@ def close(a, b, rel=1e-12, abs_=0.0):
     return abs(a - b) <= abs_ + rel * max(abs(a), abs(b))
 
 
+def exact_garnet(seed, states, actions, horizon, theta, tag):
+    """`mdnpg exact --json` on the demo's Garnet at theta (written to a file here)."""
+    path = os.path.join(TMP, f"theta-{tag}.json")
+    with open(path, "w") as f:
+        json.dump({"theta": theta}, f)
+    rc, out, err = run("exact", "--env", "garnet", "--seed", str(seed), "--states", str(states), "--actions", str(actions),
+                       "--branching", "2", "--horizon", str(horizon), "--gamma", "0.9", "--theta", path, "--json")
+    return json.loads(out) if rc == 0 else None
+
+
+def integer_value(stdout, name):
+    m = re.search(rf"^value: {re.escape(name)} = (\d+)$", stdout, re.M)
+    return int(m.group(1)) if m else None
+
+
 def graph_rho(topology, n):
     rc, out, _ = run("graph", "--topology", topology, "--agents", str(n), "--weights", "metropolis", "--json")
     return json.loads(out)["rho"] if rc == 0 else float("nan")
@@ -152,6 +167,14 @@ if rc == 0:
           f"{v['reinforce_mse_T']} vs {v['reinforce_exact_variance_T']} (SE {se})")
     ex = series(fe, "exact Var of REINFORCE")["mean"]
     check("variance-reduction: exact Var in figure = printed", ex[-1] == v["reinforce_exact_variance_T"])
+    path = load(d, "variance_reduction_path.json")
+    gs = integer_value(out, "garnet_seed")
+    S, A = len(path[0]["theta"]), len(path[0]["theta"][0])
+    for t in (0, len(path) - 1):
+        e = exact_garnet(gs, S, A, 6, path[t]["theta"], f"vr{t}")
+        # The same moment DP on the same model and theta (the JSON round trip of doubles is exact).
+        check(f"variance-reduction: exact Var at t = {t} = mdnpg exact's", e is not None and
+              close(e["reinforce_variance"], ex[t], 1e-12), f"{e and e['reinforce_variance']} vs {ex[t]}")
     rf = series(fe, "REINFORCE (beta = 1)")["mean"]
     T = len(rf) - 1
     late = sum(rf[T // 2:]) / (T - T // 2 + 1)
@@ -188,6 +211,15 @@ if rc == 0:
     # (diag p - p p^T) 1 = 0: each row sums to zero up to A rounding errors of the largest entry.
     check("natural-gradient: rows of each block sum to 0 (softmax shift)", all(abs(sum(row)) <= 4 * A * EPS * fmax for row in F))
     check("natural-gradient: one zero eigenvalue per state", v["fisher_zero_eigenvalues"] == R // A)
+    th0 = load(d, "natural_gradient_theta0.json")["theta"]
+    e = exact_garnet(integer_value(out, "garnet_seed"), len(th0), len(th0[0]), 8, th0, "ng")
+    check("natural-gradient: V(theta^0) = mdnpg exact's", e is not None and close(e["value"], v["value_0"], 1e-12))
+    if e is not None:
+        g2 = sum(x * x for row in e["gradient"] for x in row)
+        check("natural-gradient: ||grad V(theta^0)||^2 = mdnpg exact's", close(g2, v["grad_norm2_0"], 1e-10), f"{g2} {v['grad_norm2_0']}")
+        Fe = e["fisher"]
+        check("natural-gradient: Fisher figure = mdnpg exact's Fisher",
+              all(abs(Fe[i][j] - F[i][j]) <= 4 * EPS * fmax for i in range(R) for j in range(R)))
 
 # --- 5. fisher-blocks ----------------------------------------------------------------------------
 rc, out, err, v, d = demo("fisher-blocks")

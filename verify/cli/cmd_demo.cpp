@@ -57,6 +57,8 @@ class Ctx {
     s << std::setprecision(17) << v;
     out_ << "value: " << name << " = " << s.str() << "\n";
   }
+  /// An integer key number (seeds: exact, not through a double).
+  void integer(const std::string& name, std::uint64_t v) { out_ << "value: " << name << " = " << v << "\n"; }
   void figure(const verify::Figure& f) { files_.emplace_back(f.id + ".json", verify::figure_json(f)); }
   void matrix(const verify::MatrixFigure& m) { files_.emplace_back(m.id + ".json", verify::matrix_json(m)); }
   /// A data file that is not a figure (e.g. raw states for recomputation).
@@ -106,6 +108,14 @@ double rho_of(const Eigen::MatrixXd& W) {
 double consensus_norm(const Eigen::MatrixXd& X) {
   const Eigen::RowVectorXd mean = X.colwise().mean();
   return (X.rowwise() - mean).norm();
+}
+
+/// theta[s*A + a] as S rows of A numbers (the --theta format of `mdnpg exact`).
+nlohmann::json theta_rows(const std::vector<double>& theta, int S, int A) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int s = 0; s < S; ++s)
+    rows.push_back(std::vector<double>(theta.begin() + static_cast<std::ptrdiff_t>(s) * A, theta.begin() + static_cast<std::ptrdiff_t>(s + 1) * A));
+  return rows;
 }
 
 std::vector<double> iota_vector(int n) {
@@ -262,8 +272,9 @@ void demo_tracking(Ctx& c) {
 void demo_variance_reduction(Ctx& c) {
   const int S = 4, A = 3, H = 6, T = 20, K = 400;
   const double eta_path = 1.5;
+  const std::uint64_t garnet_seed = derive_seed(c.options().seed, 3);
   const auto mdp = tabular::garnet({.num_states = S, .num_actions = A, .branching = 2, .gamma = 0.9, .horizon = H,
-                                    .seed = derive_seed(c.options().seed, 3)});
+                                    .seed = garnet_seed});
   const auto param = tabular::SoftmaxParametrization::tabular(S, A);
   // A fixed path theta^0 = 0, theta^{t+1} = theta^t + eta grad V(theta^t) (exact ascent), so that
   // the estimators at every t can be compared with the exact gradient over K independent runs.
@@ -364,7 +375,13 @@ void demo_variance_reduction(Ctx& c) {
   c.value("bias_ratio_with_weight", ratio_with);
   c.value("bias_ratio_without_weight", ratio_without);
   c.value("runs", K);
+  c.integer("garnet_seed", garnet_seed);
   c.figure(ferr);
+  // The path theta^0..theta^T in the --theta format of `mdnpg exact` ({"theta": S x A}), so that
+  // the exact variance can be recomputed from the garnet seed.
+  nlohmann::json pj = nlohmann::json::array();
+  for (const auto& p : path) pj.push_back({{"theta", theta_rows(p.theta(), S, A)}});
+  c.data("variance_reduction_path.json", pj.dump() + "\n");
   c.figure(fb);
 }
 
@@ -378,8 +395,9 @@ void demo_natural_gradient(Ctx& c) {
   // logits whose probabilities underflow.
   const double eta = 0.05, logit = 5.0;
   core::AgentModels models;
+  const std::uint64_t garnet_seed = derive_seed(c.options().seed, 4);
   models.mdps.push_back(tabular::garnet({.num_states = S, .num_actions = A, .branching = 2, .gamma = 0.9, .horizon = H,
-                                         .seed = derive_seed(c.options().seed, 4)}));
+                                         .seed = garnet_seed}));
   models.parametrization = tabular::SoftmaxParametrization::tabular(S, A);
   const auto& mdp = models.mdps[0];
   // The plateau: in every state the action worst under the uniform policy (smallest Q_0) gets
@@ -456,7 +474,9 @@ void demo_natural_gradient(Ctx& c) {
   c.value("fisher_zero_eigenvalues", zeros);
   c.value("fisher_lambda_min_nonzero", lmin);
   c.value("fisher_lambda_max", ev.maxCoeff());
+  c.integer("garnet_seed", garnet_seed);
   c.figure(fv);
+  c.data("natural_gradient_theta0.json", nlohmann::json({{"theta", theta_rows(theta0, S, A)}}).dump() + "\n");
   c.matrix({.id = "natural_gradient_fisher", .title = "Fisher matrix F(theta^0) (index s*A + a)", .rows = d, .cols = d, .values = F,
             .notes = "block diagonal over states (tabular softmax), A = " + std::to_string(A) + "."});
 }
