@@ -85,7 +85,7 @@ rc, out, _ = run("demo")
 check("demo lists topics", rc == 0 and all(re.search(rf"^  {t} ", out, re.M) for t in TOPICS), out)
 rc, out, err, _, d = demo("no-such-topic")
 check("unknown topic exits 2 listing the topics", rc == 2 and all(t in err for t in TOPICS) and not os.path.exists(d), err)
-for args, why in ((["consensus", "--agents", "1"], "agents out of range"),
+for args, why in ((["consensus", "--agents", "3"], "agents out of range"),
                   (["variance-reduction", "--agents", "3"], "option not used by the topic"),
                   (["consensus", "--topology", "ring"], "option not used by the topic"),
                   (["tracking", "--topology", "no-such-graph"], "unknown topology"),

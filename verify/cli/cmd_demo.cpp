@@ -143,7 +143,7 @@ core::AgentModels garnet_models(int n, int S, int A, int H, std::uint64_t seed) 
 // 1. consensus
 // ---------------------------------------------------------------------------------------------
 void demo_consensus(Ctx& c) {
-  const int n = agents_or(c, 6, 3, 200);
+  const int n = agents_or(c, 6, 4, 200);  // n >= 4: on 3 agents the ring is the complete graph
   const int d = 4, T = 30;
   Rng rng(derive_seed(c.options().seed, 1));
   Eigen::MatrixXd X0(n, d);  // agent i's copy theta_i^0 in row i
