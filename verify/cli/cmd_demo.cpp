@@ -291,7 +291,6 @@ void demo_variance_reduction(Ctx& c) {
   const double beta_now = 0.2;
   std::vector<std::vector<double>> mse(V, std::vector<double>(T + 1, 0.0)), mse_sq(V, std::vector<double>(T + 1, 0.0));
   std::vector<std::vector<std::vector<double>>> mean(V, std::vector<std::vector<double>>(T + 1, std::vector<double>(S * A, 0.0)));
-  std::vector<double> omega_mean(T + 1, 0.0);
   for (int k = 0; k < K; ++k) {
     Rng rng(derive_seed(c.options().seed, 100 + static_cast<std::uint64_t>(k)));
     std::vector<std::vector<double>> v(V);
@@ -303,9 +302,7 @@ void demo_variance_reduction(Ctx& c) {
         if (t == 0) {
           v[j] = g;  // v^0 = g(tau^0 | theta^0) (B = 1)
         } else if (j < betas.size()) {
-          double om = 1;
-          v[j] = core::momentum_estimate(tau, v[j], path[t - 1], path[t], mdp.gamma(), 0.0, betas[j], {}, &om);
-          if (j == 0) omega_mean[t] += om / K;
+          v[j] = core::momentum_estimate(tau, v[j], path[t - 1], path[t], mdp.gamma(), 0.0, betas[j]);
         } else {  // the same recursion with omega replaced by 1
           const auto g_old = core::reinforce_gradient(tau, path[t - 1], mdp.gamma(), 0.0);
           for (std::size_t q = 0; q < g.size(); ++q)
@@ -318,7 +315,6 @@ void demo_variance_reduction(Ctx& c) {
       }
     }
   }
-  if (T >= 1) omega_mean[0] = 1.0;  // omega^0 = 1 by convention
   verify::Figure ferr{.id = "variance_reduction_error", .title = "Estimator error E||v^t - grad V(theta^t)||^2 (Monte Carlo over runs)",
                       .x_label = "t", .y_label = "mean squared error", .log_y = true, .series = {},
                       .notes = "beta = 1 is plain REINFORCE (eq. `eq: grad2`); 'exact Var' is its exact variance (tabular::reinforce_moments)."};
