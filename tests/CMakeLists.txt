@@ -37,4 +37,9 @@ if(REPORT_TESTS)
   mdnpg_add_test(report_tests SOURCES ${REPORT_TESTS} DEPS mdnpg::reports mdnpg::verify LABELS unit)
 endif()
 
+file(GLOB VERIFY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verify/*_test.cpp)
+if(VERIFY_TESTS)
+  mdnpg_add_test(verify_tests SOURCES ${VERIFY_TESTS} DEPS mdnpg::verify LABELS unit)
+endif()
+
 add_subdirectory(cli)

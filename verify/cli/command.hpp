@@ -31,6 +31,7 @@ Command make_trace_command();
 Command make_check_command();
 Command make_rate_command();
 Command make_report_command();
+Command make_demo_command();
 
 /// Writes `text` to `path` atomically (temporary file in the same folder, then rename), so a
 /// failed run never leaves a partial file. Throws InvalidInput naming the path on failure.
