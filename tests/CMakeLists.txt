@@ -32,4 +32,9 @@ if(CHECK_TESTS)
   mdnpg_add_test(check_tests SOURCES ${CHECK_TESTS} DEPS mdnpg::proofs_checks LABELS unit)
 endif()
 
+file(GLOB VERIFY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verify/*_test.cpp)
+if(VERIFY_TESTS)
+  mdnpg_add_test(experiments_tests SOURCES ${VERIFY_TESTS} DEPS mdnpg::verify mdnpg::core mdnpg::tabular LABELS unit)
+endif()
+
 add_subdirectory(cli)

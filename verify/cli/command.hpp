@@ -29,6 +29,7 @@ Command make_graph_command();
 Command make_run_command();
 Command make_trace_command();
 Command make_check_command();
+Command make_experiments_command();
 
 /// Writes `text` to `path` atomically (temporary file in the same folder, then rename), so a
 /// failed run never leaves a partial file. Throws InvalidInput naming the path on failure.

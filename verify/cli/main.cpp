@@ -9,7 +9,7 @@
 namespace {
 std::vector<mdnpg::cli::Command> commands() {
   return {mdnpg::cli::make_exact_command(), mdnpg::cli::make_graph_command(), mdnpg::cli::make_run_command(),
-          mdnpg::cli::make_trace_command(), mdnpg::cli::make_check_command()};
+          mdnpg::cli::make_trace_command(), mdnpg::cli::make_check_command(), mdnpg::cli::make_experiments_command()};
 }
 
 void usage(std::ostream& os) {

@@ -1,0 +1,564 @@
+// The paper's experiments on exact models (experiments.hpp; verify/EXPERIMENTS.md).
+#include "mdnpg/verify/experiments.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <iomanip>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "mdnpg/core/baselines.hpp"
+#include "mdnpg/core/graph.hpp"
+#include "mdnpg/core/mdnpg.hpp"
+#include "mdnpg/tabular/environments.hpp"
+#include "mdnpg/tabular/error.hpp"
+#include "mdnpg/tabular/exact.hpp"
+#include "mdnpg/tabular/random.hpp"
+
+namespace mdnpg::verify {
+namespace {
+using json = nlohmann::json;
+
+// ---- algorithms and training runs ("cells") ------------------------------------------------
+
+enum class Algorithm { Mdnpg, Mdpgt, EntropyPg, MomentumNpg, MomentumPg, SrvrNpg, Ppo };
+
+const char* algorithm_label(Algorithm a) {
+  switch (a) {
+    case Algorithm::Mdnpg: return "MDNPG";
+    case Algorithm::Mdpgt: return "MDPGT";
+    case Algorithm::EntropyPg: return "PG with entropy";
+    case Algorithm::MomentumNpg: return "momentum NPG";
+    case Algorithm::MomentumPg: return "momentum PG";
+    case Algorithm::SrvrNpg: return "SRVR-NPG";
+    case Algorithm::Ppo: return "PPO";
+  }
+  return "?";
+}
+
+/// One model set with its mixing matrix (a "setting"), shared by the runs on it.
+struct Setting {
+  std::string key;  ///< e.g. "multitask/paper-ring"; part of every run's seed identity
+  core::AgentModels models;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> W;
+};
+
+struct RunSpec {
+  const Setting* setting = nullptr;
+  Algorithm algorithm = Algorithm::Mdnpg;
+  double step_size = 0.001;  ///< eta
+  double momentum = 0.2;     ///< beta (MDNPG-loop algorithms)
+  int iterations = 100;      ///< T
+  int replicate = 0;         ///< seed index k
+  /// Identity of the configuration without the replicate (the cache key and the seed source).
+  std::string config_key() const {
+    std::ostringstream os;
+    os << std::setprecision(17) << setting->key << "/" << algorithm_label(algorithm) << "/eta=" << step_size
+       << "/beta=" << momentum << "/T=" << iterations;
+    return os.str();
+  }
+};
+
+struct RunOutcome {
+  std::vector<double> values;      ///< V(thetabar^t), t = 0..T (exact)
+  std::vector<double> theta_bar;   ///< final thetabar^{T+1} (mean over agents of theta^{T+1})
+};
+
+/// FNV-1a of a configuration key: a stable stream id (no std::hash, which differs between
+/// implementations).
+std::uint64_t stable_id(const std::string& s) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ULL;
+  return h;
+}
+
+RunOutcome execute(const RunSpec& r, std::uint64_t root_seed) {
+  const auto& m = r.setting->models;
+  const std::uint64_t seed = derive_seed(derive_seed(root_seed, stable_id(r.config_key())), static_cast<std::uint64_t>(r.replicate));
+  const std::vector<double> theta0(static_cast<std::size_t>(m.parametrization->num_params()), 0.0);
+  const core::InProcessCommunicator comm(r.setting->W);
+  core::MdnpgResult res;
+  core::MdnpgOptions mo;
+  mo.step_size = r.step_size;
+  mo.momentum = r.momentum;
+  mo.iterations = r.iterations;
+  mo.seed = seed;
+  // The paper's experiments precondition with the one-trajectory sampled Fisher (§`section
+  // experiments`, the sample version of `def fim`), damped by 0.1 as the released code.
+  mo.sampled_fisher = true;
+  switch (r.algorithm) {
+    case Algorithm::Mdnpg:
+    case Algorithm::MomentumNpg:
+      res = core::run_mdnpg(m, comm, theta0, mo);
+      break;
+    case Algorithm::Mdpgt:
+    case Algorithm::MomentumPg:
+      mo.preconditioner.kind = core::PreconditionerKind::Identity;
+      mo.sampled_fisher = false;
+      res = core::run_mdnpg(m, comm, theta0, mo);
+      break;
+    case Algorithm::EntropyPg:
+      res = core::run_entropy_regularized_pg(
+          m, comm, theta0, {.step_size = r.step_size, .entropy_weight = 0.01, .batch_size = 1, .iterations = r.iterations, .baseline = 0.0, .seed = seed});
+      break;
+    case Algorithm::SrvrNpg: {
+      core::SrvrNpgOptions so;
+      so.step_size = r.step_size;
+      so.iterations = r.iterations;
+      so.seed = seed;
+      res = core::run_srvr_npg(m, theta0, so);
+      break;
+    }
+    case Algorithm::Ppo: {
+      core::PpoOptions po;  // eta 0.01, 10 epochs, K = 8, eps = 0.2 (lib/BASELINES.md)
+      po.iterations = r.iterations;
+      po.seed = seed;
+      res = core::run_ppo_clip(m, theta0, po);
+      break;
+    }
+  }
+  RunOutcome out;
+  for (const auto& rec : res.records) out.values.push_back(rec.value_at_mean);
+  const Eigen::VectorXd tb = res.theta_final.rowwise().mean();
+  out.theta_bar.assign(tb.data(), tb.data() + tb.size());
+  return out;
+}
+
+// ---- statistics and documents ----------------------------------------------------------------
+
+struct Band {
+  double mean = 0, sd = 0;
+};
+/// Mean and sample standard deviation (n - 1; 0 for one value).
+Band band(const std::vector<double>& xs) {
+  Band b;
+  for (double x : xs) b.mean += x / static_cast<double>(xs.size());
+  if (xs.size() > 1) {
+    double ss = 0;
+    for (double x : xs) ss += (x - b.mean) * (x - b.mean);
+    b.sd = std::sqrt(ss / static_cast<double>(xs.size() - 1));
+  }
+  return b;
+}
+
+/// One series of a figure: mean +- 1 sample sd over seeds of V(thetabar^t), at most ~500 points
+/// (stride; t = T always included).
+json series(const std::string& name, const std::vector<const RunOutcome*>& runs) {
+  const int T = static_cast<int>(runs[0]->values.size()) - 1;
+  const int stride = std::max(1, (T + 499) / 500);
+  json s = {{"name", name}, {"x", json::array()}, {"mean", json::array()}, {"lo", json::array()}, {"hi", json::array()}};
+  for (int t = 0; t <= T; ++t) {
+    if (t % stride != 0 && t != T) continue;
+    std::vector<double> v;
+    for (const auto* r : runs) v.push_back(r->values[static_cast<std::size_t>(t)]);
+    const Band b = band(v);
+    s["x"].push_back(t);
+    s["mean"].push_back(b.mean);
+    s["lo"].push_back(b.mean - b.sd);
+    s["hi"].push_back(b.mean + b.sd);
+  }
+  return s;
+}
+
+std::string fmt(double x, int prec = 4) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(prec) << x;
+  return os.str();
+}
+
+const char* kBandNote = "y = exact V(thetabar^t) (tabular DP, no sampling), mean over seeds; band lo/hi = mean -/+ 1 sample standard deviation over seeds.";
+
+}  // namespace
+
+// ---- options ---------------------------------------------------------------------------------
+
+const std::vector<std::string>& experiment_names() {
+  static const std::vector<std::string> names = {"multitask_ring", "multitask_dense", "multitask_bipartite", "multitask_beta",
+                                                 "single_agent",   "coop_nav",        "generalization"};
+  return names;
+}
+
+void validate(const ExperimentOptions& o) {
+  if (o.seeds < 0 || o.seeds > 1000)
+    throw InvalidInput("options", "--seeds", "", std::to_string(o.seeds), "1 <= seeds <= 1000");
+  if (o.threads < 1 || o.threads > 256)
+    throw InvalidInput("options", "--threads", "", std::to_string(o.threads), "1 <= threads <= 256");
+  if (o.iterations < 0 || o.iterations > 1000000)
+    throw InvalidInput("options", "--iterations", "", std::to_string(o.iterations), "1 <= iterations <= 1000000");
+  if (!o.only.empty() && std::find(experiment_names().begin(), experiment_names().end(), o.only) == experiment_names().end()) {
+    std::string all;
+    for (const auto& n : experiment_names()) all += (all.empty() ? "" : ", ") + n;
+    throw InvalidInput("options", "--only", "", o.only, "one of " + all);
+  }
+}
+
+ExperimentSettings settings_for(const ExperimentOptions& o) {
+  ExperimentSettings s;
+  if (o.size == ExperimentSize::Paper) {
+    s.seeds = 5;  // "five random instances" (captions of `fig: task`, `fig: singleagent1`, `fig: navigation`)
+    s.multitask_iterations = 500;
+    s.single_agent_iterations = 1000;
+    s.coop_iterations = 300;
+    s.coop_rows = 3;
+    s.coop_cols = 3;
+    s.coop_agents = 3;
+    s.betas = {0.05, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0};
+  } else {
+    s.seeds = 3;
+    s.multitask_iterations = 100;
+    s.single_agent_iterations = 300;
+    s.coop_iterations = 100;
+    s.betas = {0.05, 0.2, 0.6, 1.0};
+  }
+  if (o.seeds > 0) s.seeds = o.seeds;
+  if (o.iterations > 0) s.multitask_iterations = s.single_agent_iterations = s.coop_iterations = o.iterations;
+  return s;
+}
+
+// ---- the runner ------------------------------------------------------------------------------
+
+struct ExperimentRunner::Impl {
+  ExperimentOptions options;
+  ExperimentSettings settings;
+  std::map<std::string, std::unique_ptr<Setting>> settings_by_key;
+  std::map<std::string, RunOutcome> cache;  ///< config_key + "#" + replicate
+
+  static constexpr double kEtaGrid = 0.001;  // NOTATION.md "Step size default": learns on the paper-reward GridWorld
+  static constexpr double kEtaCoop = 0.003;  // probed {0.003, 0.01} on one seed (EXPERIMENTS.md)
+  static constexpr double kBetaMulti = 0.2;  // captions of `fig: task` and `fig: navigation`
+  static constexpr double kBetaSingle = 0.6; // caption of `fig: singleagent1` (GridWorld)
+
+  static Eigen::SparseMatrix<double, Eigen::RowMajor> paper_w(const std::string& name, int n) {
+    const auto topo = graph::make_topology(graph::TopologySpec{.name = name, .num_agents = n});
+    const auto scheme = graph::parse_weight_scheme(topo.fixed_scheme ? *topo.fixed_scheme : "uniform");
+    return graph::mixing_matrix(topo.graph, scheme);
+  }
+  static Eigen::SparseMatrix<double, Eigen::RowMajor> one_agent() {
+    Eigen::SparseMatrix<double, Eigen::RowMajor> W(1, 1);
+    W.insert(0, 0) = 1.0;
+    return W;
+  }
+
+  /// The setting of `key`, built on first use: "multitask/<topology>", "task/<i>", "single",
+  /// "coop/<topology>".
+  const Setting* setting(const std::string& key) {
+    auto it = settings_by_key.find(key);
+    if (it != settings_by_key.end()) return it->second.get();
+    auto s = std::make_unique<Setting>();
+    s->key = key;
+    if (key.rfind("multitask/", 0) == 0) {
+      const auto mt = tabular::gridworld_multitask(tabular::RewardScale::Paper);
+      s->models.mdps = mt.tasks();
+      s->models.parametrization = mt.parametrization();
+      s->W = paper_w(key.substr(10), 5);
+    } else if (key.rfind("task/", 0) == 0) {
+      const int i = std::stoi(key.substr(5));
+      const auto mt = tabular::gridworld_multitask(tabular::RewardScale::Paper);
+      s->models.mdps = {mt.task(i)};
+      s->models.parametrization = mt.parametrization();
+      s->W = one_agent();
+    } else if (key == "single") {
+      s->models.mdps = {tabular::gridworld(tabular::gridworld_paper_map(), tabular::RewardScale::Paper)};
+      s->models.parametrization = tabular::SoftmaxParametrization::tabular(100, 4);
+      s->W = one_agent();
+    } else {  // coop/<topology>
+      tabular::CoopNavOptions c;
+      c.num_agents = settings.coop_agents;
+      c.rows = settings.coop_rows;
+      c.cols = settings.coop_cols;
+      c.seed = 0;  // landmarks fixed (the environment, not a replicate)
+      const auto cm = tabular::cooperative_navigation(c);
+      for (int i = 0; i < cm.num_agents(); ++i) s->models.mdps.push_back(cm.agent(i));
+      s->models.parametrization = cm.parametrization();
+      s->W = paper_w(key.substr(5), c.num_agents);
+    }
+    const Setting* p = s.get();
+    settings_by_key.emplace(key, std::move(s));
+    return p;
+  }
+
+  /// Runs every spec not yet cached, in parallel over `options.threads` workers (each run on
+  /// its own derived stream, so the results do not depend on the count or the order).
+  void run_all(const std::vector<RunSpec>& specs, const std::function<void(int, int)>& progress) {
+    std::vector<const RunSpec*> todo;
+    std::vector<std::string> keys;
+    for (const auto& s : specs) {
+      auto k = s.config_key() + "#" + std::to_string(s.replicate);
+      if (cache.count(k) || std::find(keys.begin(), keys.end(), k) != keys.end()) continue;
+      todo.push_back(&s);
+      keys.push_back(std::move(k));
+    }
+    std::vector<RunOutcome> out(todo.size());
+    std::vector<std::exception_ptr> errors(todo.size());
+    std::atomic<std::size_t> next{0};
+    std::atomic<int> done{static_cast<int>(specs.size() - todo.size())};
+    std::mutex progress_mutex;
+    const int total = static_cast<int>(specs.size());
+    auto worker = [&] {
+      for (std::size_t i; (i = next.fetch_add(1)) < todo.size();) {
+        try {
+          out[i] = execute(*todo[i], options.root_seed);
+        } catch (...) {
+          errors[i] = std::current_exception();
+        }
+        const int d = ++done;
+        if (progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          progress(d, total);
+        }
+      }
+    };
+    const int nthreads = std::max(1, std::min<int>(options.threads, static_cast<int>(todo.size())));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < nthreads; ++t) pool.emplace_back(worker);
+    worker();
+    for (auto& th : pool) th.join();
+    for (auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    for (std::size_t i = 0; i < todo.size(); ++i) cache.emplace(keys[i], std::move(out[i]));
+  }
+
+  std::vector<const RunOutcome*> outcomes(const RunSpec& base) const {
+    std::vector<const RunOutcome*> v;
+    for (int k = 0; k < settings.seeds; ++k) {
+      RunSpec r = base;
+      r.replicate = k;
+      v.push_back(&cache.at(r.config_key() + "#" + std::to_string(k)));
+    }
+    return v;
+  }
+  std::vector<RunSpec> replicate(const RunSpec& base) const {
+    std::vector<RunSpec> v;
+    for (int k = 0; k < settings.seeds; ++k) {
+      v.push_back(base);
+      v.back().replicate = k;
+    }
+    return v;
+  }
+
+  std::string common_notes() const {
+    std::ostringstream os;
+    os << "size " << (options.size == ExperimentSize::Paper ? "paper" : "reduced") << ", seeds " << settings.seeds
+       << ", root seed " << options.root_seed << ", theta^0 = 0 (uniform policy) for every agent, B = 1. ";
+    return os.str();
+  }
+
+  json figure(const std::string& id, const std::string& title, std::vector<json> ser, const std::string& notes) const {
+    return {{"kind", "figure"}, {"id", id}, {"title", title}, {"x_label", "iteration t"},
+            {"y_label", "exact V(thetabar^t)"}, {"log_x", false}, {"log_y", false}, {"series", ser},
+            {"notes", common_notes() + kBandNote + " " + notes}};
+  }
+
+  static std::string final_summary(const std::string& id, const std::vector<std::pair<std::string, std::vector<const RunOutcome*>>>& curves) {
+    std::ostringstream os;
+    os << id << ": final mean V over seeds:";
+    bool first = true;
+    for (const auto& [name, runs] : curves) {
+      std::vector<double> v;
+      for (const auto* r : runs) v.push_back(r->values.back());
+      const Band b = band(v);
+      os << (first ? " " : ", ") << name << " " << fmt(b.mean) << " (sd " << fmt(b.sd) << ")";
+      first = false;
+    }
+    os << " [V(theta^0) = " << fmt(curves[0].second[0]->values[0]) << "]";
+    return os.str();
+  }
+
+  // Figures `fig: task_ring` / `fig: task_fc` / `fig: task_bi`.
+  ExperimentResult multitask(const std::string& id, const std::string& topology, const std::string& label,
+                             const std::function<void(int, int)>& progress) {
+    const Setting* s = setting("multitask/" + topology);
+    const int T = settings.multitask_iterations;
+    std::vector<RunSpec> bases = {{s, Algorithm::Mdnpg, kEtaGrid, kBetaMulti, T, 0},
+                                  {s, Algorithm::Mdpgt, kEtaGrid, kBetaMulti, T, 0},
+                                  {s, Algorithm::EntropyPg, kEtaGrid, kBetaMulti, T, 0}};
+    std::vector<RunSpec> all;
+    for (const auto& b : bases)
+      for (auto& r : replicate(b)) all.push_back(r);
+    run_all(all, progress);
+    std::vector<json> ser;
+    std::vector<std::pair<std::string, std::vector<const RunOutcome*>>> curves;
+    for (const auto& b : bases) {
+      curves.emplace_back(algorithm_label(b.algorithm), outcomes(b));
+      ser.push_back(series(curves.back().first, curves.back().second));
+    }
+    std::ostringstream notes;
+    notes << "Paper: Figure `" << label << "`. Five-map multi-task GridWorld (paper rewards, gamma 0.99, H 100), n = 5, W = the released code's "
+          << topology << " matrix; V = (1/5) sum_i V_i. T = " << T << ", eta = " << kEtaGrid << " for all three (equal step), beta = "
+          << kBetaMulti << " (MDNPG, MDPGT), MDNPG preconditioner (F_sampled + 0.1 I)^-1 with the one-trajectory sampled Fisher, "
+          << "entropy weight lambda = 0.01 (DGD form, lib/BASELINES.md).";
+    ExperimentResult r;
+    r.id = id;
+    r.document = figure(id, "Multi-task GridWorld, " + topology + " (exact value)", ser, notes.str());
+    r.summary = final_summary(id, curves);
+    return r;
+  }
+
+  // Figure `fig: task_beta`.
+  ExperimentResult beta(const std::function<void(int, int)>& progress) {
+    const Setting* s = setting("multitask/paper-ring");
+    const int T = settings.multitask_iterations;
+    std::vector<RunSpec> bases, all;
+    for (double b : settings.betas) bases.push_back({s, Algorithm::Mdnpg, kEtaGrid, b, T, 0});
+    for (const auto& b : bases)
+      for (auto& r : replicate(b)) all.push_back(r);
+    run_all(all, progress);
+    std::vector<json> ser;
+    std::vector<std::pair<std::string, std::vector<const RunOutcome*>>> curves;
+    for (const auto& b : bases) {
+      curves.emplace_back("beta = " + fmt(b.momentum, 2), outcomes(b));
+      ser.push_back(series(curves.back().first, curves.back().second));
+    }
+    std::ostringstream notes;
+    notes << "Paper: Figure `fig: task_beta`. MDNPG on the multi-task GridWorld, ring (released W), T = " << T << ", eta = " << kEtaGrid
+          << "; beta = 1 is the plain (REINFORCE) estimator without the SARAH correction.";
+    ExperimentResult r;
+    r.id = "multitask_beta";
+    r.document = figure(r.id, "Influence of beta on MDNPG, multi-task GridWorld, ring", ser, notes.str());
+    r.summary = final_summary(r.id, curves);
+    return r;
+  }
+
+  // Figure `fig: gridworld` of `fig: singleagent1`.
+  ExperimentResult single(const std::function<void(int, int)>& progress) {
+    const Setting* s = setting("single");
+    const int T = settings.single_agent_iterations;
+    std::vector<RunSpec> bases = {{s, Algorithm::MomentumNpg, kEtaGrid, kBetaSingle, T, 0},
+                                  {s, Algorithm::MomentumPg, kEtaGrid, kBetaSingle, T, 0},
+                                  {s, Algorithm::SrvrNpg, kEtaGrid, kBetaSingle, T, 0},
+                                  {s, Algorithm::Ppo, 0.01, kBetaSingle, T, 0}};
+    std::vector<RunSpec> all;
+    for (const auto& b : bases)
+      for (auto& r : replicate(b)) all.push_back(r);
+    run_all(all, progress);
+    std::vector<json> ser;
+    std::vector<std::pair<std::string, std::vector<const RunOutcome*>>> curves;
+    for (const auto& b : bases) {
+      curves.emplace_back(algorithm_label(b.algorithm), outcomes(b));
+      ser.push_back(series(curves.back().first, curves.back().second));
+    }
+    std::ostringstream notes;
+    notes << "Paper: Figure `fig: gridworld` (of `fig: singleagent1`). Single-agent 10x10 GridWorld (start uniform over free cells, paper rewards, "
+          << "gamma 0.99, H 100), n = 1. T = " << T << ". Momentum NPG / PG: MDNPG / MDPGT with n = 1, beta = " << kBetaSingle
+          << " (the caption's), eta = " << kEtaGrid << "; SRVR-NPG: eta = " << kEtaGrid
+          << ", m = 10, N = 10, B = 1, exact damped Fisher; PPO-clip: eta = 0.01, 10 epochs, 8 trajectories per iteration, eps = 0.2 "
+          << "(lib/BASELINES.md). Samples per iteration differ: momentum 1, SRVR about 1.9, PPO 8. MountainCar (`fig: mountaincar`) is not run.";
+    ExperimentResult r;
+    r.id = "single_agent";
+    r.document = figure(r.id, "Single-agent GridWorld (exact value)", ser, notes.str());
+    r.summary = final_summary(r.id, curves);
+    return r;
+  }
+
+  // Figure `fig: navigation_ring`.
+  ExperimentResult coop(const std::function<void(int, int)>& progress) {
+    const Setting* s = setting("coop/ring");
+    const int T = settings.coop_iterations;
+    std::vector<RunSpec> bases = {{s, Algorithm::Mdnpg, kEtaCoop, kBetaMulti, T, 0},
+                                  {s, Algorithm::Mdpgt, kEtaCoop, kBetaMulti, T, 0},
+                                  {s, Algorithm::EntropyPg, kEtaCoop, kBetaMulti, T, 0}};
+    std::vector<RunSpec> all;
+    for (const auto& b : bases)
+      for (auto& r : replicate(b)) all.push_back(r);
+    run_all(all, progress);
+    std::vector<json> ser;
+    std::vector<std::pair<std::string, std::vector<const RunOutcome*>>> curves;
+    for (const auto& b : bases) {
+      curves.emplace_back(algorithm_label(b.algorithm), outcomes(b));
+      ser.push_back(series(curves.back().first, curves.back().second));
+    }
+    std::ostringstream notes;
+    notes << "Paper: Figure `fig: navigation_ring` (collaborative setting, product policy eq. `eq: pi1`). Cooperative navigation on a "
+          << settings.coop_rows << "x" << settings.coop_cols << " grid with n = " << settings.coop_agents
+          << " agents (slip 0.1, gamma 0.95, H 20, landmarks from seed 0), ring with weights 1/(deg+1)"
+          << (settings.coop_agents == 3 ? " (for n = 3 the ring is the complete graph, W = J/3)" : "") << ". T = " << T << ", eta = " << kEtaCoop
+          << ", beta = " << kBetaMulti << "; MDNPG uses the sampled per-agent Fisher blocks (Lemma `lemma: FIM`). The paper's 5 agents "
+          << "are out of reach of exact calculus (4^5 joint cells x 5^5 joint actions); value propagation is not implemented (lib/BASELINES.md).";
+    ExperimentResult r;
+    r.id = "coop_nav";
+    r.document = figure(r.id, "Cooperative navigation (exact team value)", ser, notes.str());
+    r.summary = final_summary(r.id, curves);
+    return r;
+  }
+
+  // Table `tab: task`.
+  ExperimentResult table(const std::function<void(int, int)>& progress) {
+    const int T = settings.multitask_iterations;
+    const Setting* ring = setting("multitask/paper-ring");
+    std::vector<std::pair<std::string, RunSpec>> rows;
+    for (int i = 0; i < 5; ++i)
+      rows.emplace_back("Agent " + std::to_string(i + 1), RunSpec{setting("task/" + std::to_string(i)), Algorithm::MomentumNpg, kEtaGrid, kBetaMulti, T, 0});
+    rows.emplace_back("MDNPG", RunSpec{ring, Algorithm::Mdnpg, kEtaGrid, kBetaMulti, T, 0});
+    rows.emplace_back("MDPGT", RunSpec{ring, Algorithm::Mdpgt, kEtaGrid, kBetaMulti, T, 0});
+    rows.emplace_back("PG with entropy", RunSpec{ring, Algorithm::EntropyPg, kEtaGrid, kBetaMulti, T, 0});
+    std::vector<RunSpec> all;
+    for (const auto& [name, b] : rows)
+      for (auto& r : replicate(b)) all.push_back(r);
+    run_all(all, progress);
+    const auto& grids = ring->models.mdps;
+    ExperimentResult r;
+    r.id = "generalization";
+    json doc_rows = json::array();
+    std::ostringstream summary;
+    summary << r.id << ": Sum over grids of the exact value (mean over seeds):";
+    for (const auto& [name, b] : rows) {
+      const auto runs = outcomes(b);
+      json row = json::array({name});
+      std::vector<double> sums(runs.size(), 0.0);
+      for (std::size_t j = 0; j < grids.size(); ++j) {
+        std::vector<double> v;
+        for (std::size_t k = 0; k < runs.size(); ++k) {
+          const tabular::SoftmaxPolicy<double> pol(ring->models.parametrization, runs[k]->theta_bar);
+          v.push_back(tabular::value(grids[j], pol));
+          sums[k] += v.back();
+        }
+        row.push_back(band(v).mean);
+      }
+      const Band bs = band(sums);
+      row.push_back(bs.mean);
+      row.push_back(bs.sd);
+      doc_rows.push_back(row);
+      for (const auto* o : runs) r.policies[name].push_back(o->theta_bar);
+      summary << " " << name << " " << fmt(bs.mean, 2) << ";";
+    }
+    std::ostringstream notes;
+    notes << common_notes() << "Paper: Table `tab: task`. Entry (row, Grid j) = exact V_j of the row's learned policy on grid j (tabular DP, "
+          << "instead of the paper's average over 100 sampled trajectories), mean over seeds; Sum = sum over the five grids (mean), "
+          << "Sum sd = its sample standard deviation over seeds. Learned policy = softmax(thetabar^{T+1}), the mean over agents of the "
+          << "final iterate (the released code keeps the last iterate). Agent i: single-agent MDNPG (momentum NPG, n = 1) on grid i; "
+          << "MDNPG, MDPGT, PG with entropy: the ring runs of multitask_ring (same seeds, same policies). T = " << T << ", eta = " << kEtaGrid
+          << ", beta = " << kBetaMulti << ". Grids are the paper-reward maps (gamma 0.99, H 100).";
+    r.document = {{"kind", "table"},
+                  {"id", r.id},
+                  {"title", "Generalization: exact value of each learned policy on each grid"},
+                  {"columns", {"policy", "Grid 1", "Grid 2", "Grid 3", "Grid 4", "Grid 5", "Sum", "Sum sd"}},
+                  {"rows", doc_rows},
+                  {"notes", notes.str()}};
+    r.summary = summary.str();
+    return r;
+  }
+};
+
+ExperimentRunner::ExperimentRunner(ExperimentOptions options) : impl_(std::make_unique<Impl>()) {
+  validate(options);
+  impl_->options = std::move(options);
+  impl_->settings = settings_for(impl_->options);
+}
+ExperimentRunner::~ExperimentRunner() = default;
+const ExperimentSettings& ExperimentRunner::settings() const { return impl_->settings; }
+
+ExperimentResult ExperimentRunner::run(const std::string& name, const std::function<void(int, int)>& progress) {
+  if (name == "multitask_ring") return impl_->multitask(name, "paper-ring", "fig: task_ring", progress);
+  if (name == "multitask_dense") return impl_->multitask(name, "paper-dense", "fig: task_fc", progress);
+  if (name == "multitask_bipartite") return impl_->multitask(name, "paper-bipartite", "fig: task_bi", progress);
+  if (name == "multitask_beta") return impl_->beta(progress);
+  if (name == "single_agent") return impl_->single(progress);
+  if (name == "coop_nav") return impl_->coop(progress);
+  if (name == "generalization") return impl_->table(progress);
+  throw InvalidInput("options", "--only", "", name, "a name of experiment_names()");
+}
+
+}  // namespace mdnpg::verify
