@@ -43,9 +43,9 @@ for s in fig["series"]:
     check(f"series {s['name']}: lo <= mean <= hi", all(lo <= m <= hi for lo, m, hi in zip(s["lo"], s["mean"], s["hi"])))
     check(f"series {s['name']}: starts at V(theta^0), the same for all", s["mean"][0] == fig["series"][0]["mean"][0])
 tab = load(d1, "generalization")
-check("table: 8 rows of len(columns)", len(tab["rows"]) == 8 and all(len(r) == len(tab["columns"]) for r in tab["rows"]),
+check("table: 9 rows of len(columns)", len(tab["rows"]) == 9 and all(len(r) == len(tab["columns"]) for r in tab["rows"]),
       str(tab["columns"]))
-check("table: row names", [r[0] for r in tab["rows"]][5:] == ["MDNPG", "MDPGT", "PG with entropy"], str(tab["rows"]))
+check("table: row names", [r[0] for r in tab["rows"]][5:] == ["MDNPG eta=0.0003", "MDNPG eta=0.001", "MDPGT", "PG with entropy"], str(tab["rows"]))
 check("table: Sum = sum of the grid columns",
       all(abs(r[6] - sum(r[1:6])) <= 1e-9 * max(1.0, abs(r[6])) for r in tab["rows"]), str(tab["rows"][0]))
 

@@ -132,7 +132,7 @@ TEST(Experiments, TableEntriesAreExactValuesOfTheRecordedPolicies) {
   const auto& r = all_results().at("generalization");
   const auto mt = tabular::gridworld_multitask(tabular::RewardScale::Paper);
   const auto& rows = r.document.at("rows");
-  ASSERT_EQ(rows.size(), 8u);  // Agent 1..5, MDNPG, MDPGT, PG with entropy (Table `tab: task`)
+  ASSERT_EQ(rows.size(), 9u);  // Agent 1..5, MDNPG (two steps), MDPGT, PG with entropy (Table `tab: task`)
   for (const auto& row : rows) {
     const std::string name = row[0];
     SCOPED_TRACE(name);
@@ -150,7 +150,7 @@ TEST(Experiments, TableEntriesAreExactValuesOfTheRecordedPolicies) {
   }
   // The learned policies moved away from theta^0 = 0.
   double norm = 0;
-  for (double x : r.policies.at("MDNPG")[0]) norm += x * x;
+  for (double x : r.policies.at("MDNPG eta=0.0003")[0]) norm += x * x;
   EXPECT_GT(norm, 0.0);
 }
 

@@ -227,6 +227,10 @@ struct ExperimentRunner::Impl {
   std::map<std::string, RunOutcome> cache;  ///< config_key + "#" + replicate
 
   static constexpr double kEtaGrid = 0.001;  // NOTATION.md "Step size default": learns on the paper-reward GridWorld
+  // MDNPG's direction (F + 0.1 I)^-1 y is up to 1/damping = 10 times the gradient's, and at
+  // eta = 0.001 it collapses some seeds to a deterministic bad policy; 0.0003 was the best of
+  // {0.0001, 0.0003} on three seeds (EXPERIMENTS.md), so MDNPG is also run at this step.
+  static constexpr double kEtaGridNpg = 0.0003;
   static constexpr double kEtaCoop = 0.003;  // probed {0.003, 0.01} on one seed (EXPERIMENTS.md)
   static constexpr double kBetaMulti = 0.2;  // captions of `fig: task` and `fig: navigation`
   static constexpr double kBetaSingle = 0.6; // caption of `fig: singleagent1` (GridWorld)
@@ -372,7 +376,8 @@ struct ExperimentRunner::Impl {
                              const std::function<void(int, int)>& progress) {
     const Setting* s = setting("multitask/" + topology);
     const int T = settings.multitask_iterations;
-    std::vector<RunSpec> bases = {{s, Algorithm::Mdnpg, kEtaGrid, kBetaMulti, T, 0},
+    std::vector<RunSpec> bases = {{s, Algorithm::Mdnpg, kEtaGridNpg, kBetaMulti, T, 0},
+                                  {s, Algorithm::Mdnpg, kEtaGrid, kBetaMulti, T, 0},
                                   {s, Algorithm::Mdpgt, kEtaGrid, kBetaMulti, T, 0},
                                   {s, Algorithm::EntropyPg, kEtaGrid, kBetaMulti, T, 0}};
     std::vector<RunSpec> all;
@@ -382,12 +387,13 @@ struct ExperimentRunner::Impl {
     std::vector<json> ser;
     std::vector<std::pair<std::string, std::vector<const RunOutcome*>>> curves;
     for (const auto& b : bases) {
-      curves.emplace_back(algorithm_label(b.algorithm), outcomes(b));
+      curves.emplace_back(std::string(algorithm_label(b.algorithm)) + " eta=" + fmt(b.step_size, 4), outcomes(b));
       ser.push_back(series(curves.back().first, curves.back().second));
     }
     std::ostringstream notes;
+    notes << "MDNPG is shown at eta = " << kEtaGridNpg << " (stable) and at the common eta = " << kEtaGrid << ". ";
     notes << "Paper: Figure `" << label << "`. Five-map multi-task GridWorld (paper rewards, gamma 0.99, H 100), n = 5, W = the released code's "
-          << topology << " matrix; V = (1/5) sum_i V_i. T = " << T << ", eta = " << kEtaGrid << " for all three (equal step), beta = "
+          << topology << " matrix; V = (1/5) sum_i V_i. T = " << T << ", eta = " << kEtaGrid << " for MDPGT and PG with entropy, beta = "
           << kBetaMulti << " (MDNPG, MDPGT), MDNPG preconditioner (F_sampled + 0.1 I)^-1 with the one-trajectory sampled Fisher, "
           << "entropy weight lambda = 0.01 (DGD form, lib/BASELINES.md).";
     ExperimentResult r;
@@ -402,7 +408,7 @@ struct ExperimentRunner::Impl {
     const Setting* s = setting("multitask/paper-ring");
     const int T = settings.multitask_iterations;
     std::vector<RunSpec> bases, all;
-    for (double b : settings.betas) bases.push_back({s, Algorithm::Mdnpg, kEtaGrid, b, T, 0});
+    for (double b : settings.betas) bases.push_back({s, Algorithm::Mdnpg, kEtaGridNpg, b, T, 0});
     for (const auto& b : bases)
       for (auto& r : replicate(b)) all.push_back(r);
     run_all(all, progress);
@@ -413,8 +419,8 @@ struct ExperimentRunner::Impl {
       ser.push_back(series(curves.back().first, curves.back().second));
     }
     std::ostringstream notes;
-    notes << "Paper: Figure `fig: task_beta`. MDNPG on the multi-task GridWorld, ring (released W), T = " << T << ", eta = " << kEtaGrid
-          << "; beta = 1 is the plain (REINFORCE) estimator without the SARAH correction.";
+    notes << "Paper: Figure `fig: task_beta`. MDNPG on the multi-task GridWorld, ring (released W), T = " << T << ", eta = " << kEtaGridNpg
+          << " (MDNPG's stable step, see multitask_ring); beta = 1 is the plain (REINFORCE) estimator without the SARAH correction.";
     ExperimentResult r;
     r.id = "multitask_beta";
     r.document = figure(r.id, "Influence of beta on MDNPG, multi-task GridWorld, ring", ser, notes.str());
@@ -490,8 +496,9 @@ struct ExperimentRunner::Impl {
     const Setting* ring = setting("multitask/paper-ring");
     std::vector<std::pair<std::string, RunSpec>> rows;
     for (int i = 0; i < 5; ++i)
-      rows.emplace_back("Agent " + std::to_string(i + 1), RunSpec{setting("task/" + std::to_string(i)), Algorithm::MomentumNpg, kEtaGrid, kBetaMulti, T, 0});
-    rows.emplace_back("MDNPG", RunSpec{ring, Algorithm::Mdnpg, kEtaGrid, kBetaMulti, T, 0});
+      rows.emplace_back("Agent " + std::to_string(i + 1), RunSpec{setting("task/" + std::to_string(i)), Algorithm::MomentumNpg, kEtaGridNpg, kBetaMulti, T, 0});
+    rows.emplace_back("MDNPG eta=0.0003", RunSpec{ring, Algorithm::Mdnpg, kEtaGridNpg, kBetaMulti, T, 0});
+    rows.emplace_back("MDNPG eta=0.001", RunSpec{ring, Algorithm::Mdnpg, kEtaGrid, kBetaMulti, T, 0});
     rows.emplace_back("MDPGT", RunSpec{ring, Algorithm::Mdpgt, kEtaGrid, kBetaMulti, T, 0});
     rows.emplace_back("PG with entropy", RunSpec{ring, Algorithm::EntropyPg, kEtaGrid, kBetaMulti, T, 0});
     std::vector<RunSpec> all;
@@ -528,8 +535,9 @@ struct ExperimentRunner::Impl {
     notes << common_notes() << "Paper: Table `tab: task`. Entry (row, Grid j) = exact V_j of the row's learned policy on grid j (tabular DP, "
           << "instead of the paper's average over 100 sampled trajectories), mean over seeds; Sum = sum over the five grids (mean), "
           << "Sum sd = its sample standard deviation over seeds. Learned policy = softmax(thetabar^{T+1}), the mean over agents of the "
-          << "final iterate (the released code keeps the last iterate). Agent i: single-agent MDNPG (momentum NPG, n = 1) on grid i; "
+          << "final iterate (the released code keeps the last iterate). Agent i: single-agent MDNPG (momentum NPG, n = 1, eta = " << kEtaGridNpg << ") on grid i; "
           << "MDNPG, MDPGT, PG with entropy: the ring runs of multitask_ring (same seeds, same policies). T = " << T << ", eta = " << kEtaGrid
+          << " (and " << kEtaGridNpg << " for the first MDNPG row)"
           << ", beta = " << kBetaMulti << ". Grids are the paper-reward maps (gamma 0.99, H 100).";
     r.document = {{"kind", "table"},
                   {"id", r.id},
