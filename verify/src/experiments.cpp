@@ -169,6 +169,13 @@ std::string fmt(double x, int prec = 4) {
   return os.str();
 }
 
+/// Shortest round-trip-free text of a parameter value (0.001, 0.0003) for series names.
+std::string short_num(double x) {
+  std::ostringstream os;
+  os << x;
+  return os.str();
+}
+
 const char* kBandNote = "y = exact V(thetabar^t) (tabular DP, no sampling), mean over seeds; band lo/hi = mean -/+ 1 sample standard deviation over seeds.";
 
 }  // namespace
@@ -201,7 +208,7 @@ ExperimentSettings settings_for(const ExperimentOptions& o) {
     s.seeds = 5;  // "five random instances" (captions of `fig: task`, `fig: singleagent1`, `fig: navigation`)
     s.multitask_iterations = 500;
     s.single_agent_iterations = 1000;
-    s.coop_iterations = 300;
+    s.coop_iterations = 200;
     s.coop_rows = 3;
     s.coop_cols = 3;
     s.coop_agents = 3;
@@ -387,7 +394,7 @@ struct ExperimentRunner::Impl {
     std::vector<json> ser;
     std::vector<std::pair<std::string, std::vector<const RunOutcome*>>> curves;
     for (const auto& b : bases) {
-      curves.emplace_back(std::string(algorithm_label(b.algorithm)) + " eta=" + fmt(b.step_size, 4), outcomes(b));
+      curves.emplace_back(std::string(algorithm_label(b.algorithm)) + " eta=" + short_num(b.step_size), outcomes(b));
       ser.push_back(series(curves.back().first, curves.back().second));
     }
     std::ostringstream notes;
