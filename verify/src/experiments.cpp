@@ -190,11 +190,11 @@ const std::vector<std::string>& experiment_names() {
 
 void validate(const ExperimentOptions& o) {
   if (o.seeds < 0 || o.seeds > 1000)
-    throw InvalidInput("options", "--seeds", "", std::to_string(o.seeds), "1 <= seeds <= 1000");
+    throw InvalidInput("options", "--seeds", "", std::to_string(o.seeds), "0 (the size's default) or 1 <= seeds <= 1000");
   if (o.threads < 1 || o.threads > 256)
     throw InvalidInput("options", "--threads", "", std::to_string(o.threads), "1 <= threads <= 256");
   if (o.iterations < 0 || o.iterations > 1000000)
-    throw InvalidInput("options", "--iterations", "", std::to_string(o.iterations), "1 <= iterations <= 1000000");
+    throw InvalidInput("options", "--iterations", "", std::to_string(o.iterations), "0 (the size's T) or 1 <= iterations <= 1000000");
   if (!o.only.empty() && std::find(experiment_names().begin(), experiment_names().end(), o.only) == experiment_names().end()) {
     std::string all;
     for (const auto& n : experiment_names()) all += (all.empty() ? "" : ", ") + n;
