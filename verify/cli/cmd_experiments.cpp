@@ -26,7 +26,9 @@ Command make_experiments_command() {
     app.add_option("--seeds", o.seeds, "replicates per curve (default: reduced 3, paper 5)");
     app.add_option("--root-seed", o.root_seed, "root seed (every run derives its own stream)");
     app.add_option("--threads", o.threads, "runs in parallel (results identical for any count)");
-    app.add_option("--only", o.only, "run one experiment only");
+    std::string names_help;
+    for (const auto& n : verify::experiment_names()) names_help += (names_help.empty() ? "" : ", ") + n;
+    app.add_option("--only", o.only, "run one experiment only: " + names_help);
     app.add_option("--iterations", o.iterations, "override T of every run (quick tests)");
     if (!parse_or_help(app, args, out)) return kExitOk;
     if (size != "reduced" && size != "paper") throw InvalidInput("options", "--size", "", printable(size), "reduced or paper");
