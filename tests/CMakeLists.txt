@@ -39,7 +39,7 @@ endif()
 
 file(GLOB VERIFY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verify/*_test.cpp)
 if(VERIFY_TESTS)
-  mdnpg_add_test(verify_tests SOURCES ${VERIFY_TESTS} DEPS mdnpg::verify LABELS unit)
+  mdnpg_add_test(verify_tests SOURCES ${VERIFY_TESTS} DEPS mdnpg::verify mdnpg::core mdnpg::tabular LABELS unit)
 endif()
 
 add_subdirectory(cli)

@@ -20,9 +20,17 @@
 namespace mdnpg::proofs_checks {
 namespace {
 
+// The worst ratio each property found, printed when the test process exits (ctest runs each
+// property in its own process, so this is per property; it reports, it does not assert).
+struct WorstRatios {
+  std::map<std::string, double> w;
+  ~WorstRatios() {
+    for (const auto& [label, x] : w) std::printf("path properties: worst ratio %-32s %.6g\n", label.c_str(), x);
+  }
+};
 std::map<std::string, double>& worst() {
-  static std::map<std::string, double> w;
-  return w;
+  static WorstRatios w;
+  return w.w;
 }
 void note(const std::vector<CheckResult>& res) {
   for (const auto& r : res) {
@@ -106,11 +114,6 @@ RC_GTEST_PROP(PathProperties, MeanErrorRecursionEqualsJointEnumeration, ()) {
   const double rhs = recursion_identity_rhs(m, th, th1, v, beta, b);
   // 1024 joint terms vs moment DPs: 1e-11 relative.
   RC_ASSERT(std::abs(lhs - rhs) <= 1e-11 * (lhs + rhs) + 1e-14);
-}
-
-TEST(PathProperties, WorstRatiosFound) {
-  for (const auto& [label, w] : worst()) std::printf("path properties: worst ratio %-32s %.6g\n", label.c_str(), w);
-  EXPECT_FALSE(worst().empty());
 }
 
 }  // namespace
