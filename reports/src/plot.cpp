@@ -31,6 +31,31 @@ std::string file_stem(const std::string& id) {
 }
 
 namespace {
+/// Runs are reproducible byte for byte, figures included: cairo stamps the PDF with the time of
+/// rendering (/CreationDate (D:YYYYMMDDhhmmssZ)); it is replaced by the epoch, a string of the
+/// same length, so the PDF's cross-reference offsets stay valid.
+void fix_pdf_creation_date(const std::filesystem::path& p) {
+  std::string bytes;
+  {
+    std::ifstream f(p, std::ios::binary);
+    std::ostringstream os;
+    os << f.rdbuf();
+    bytes = os.str();
+  }
+  const std::string key = "/CreationDate (D:";
+  const auto at = bytes.find(key);
+  if (at == std::string::npos) return;
+  const auto start = at + key.size(), end = bytes.find(')', start);
+  if (end == std::string::npos) return;
+  const std::string epoch = "19700101000000Z";
+  if (end - start != epoch.size()) return;  // another date form: leave the file as cairo wrote it
+  bytes.replace(start, epoch.size(), epoch);
+  std::ofstream f(p, std::ios::binary | std::ios::trunc);
+  f << bytes;
+}
+}  // namespace
+
+namespace {
 bool is_stem(const std::string& s) { return !s.empty() && file_stem(s) == s; }
 
 void write_text(const fs::path& p, const std::string& text) {
@@ -121,6 +146,7 @@ RenderResult run_gnuplot(const std::string& name, const fs::path& dir) {
   }
   r.rendered = all;
   if (!all) r.message = "gnuplot ran but did not produce every rendering: " + log_text.substr(0, 2000);
+  if (fs::exists(dir / (name + ".pdf"))) fix_pdf_creation_date(dir / (name + ".pdf"));
   return r;
 }
 }  // namespace

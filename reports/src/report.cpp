@@ -511,6 +511,12 @@ void experiment_block(const json& j, const std::string& file, const std::string&
 }
 }  // namespace
 
+namespace {
+void load_generic_folder(const fs::path& base, const std::string& sub, const std::string& heading_text, bool skip_untyped,
+                         ReportData& d);
+void validate_blocks(const std::string& in_dir, const ReportData& d);
+}  // namespace
+
 ReportData load_report(const std::string& in_dir) {
   ReportData d;
   d.in_dir = in_dir;
@@ -524,26 +530,50 @@ ReportData load_report(const std::string& in_dir) {
     check_blocks(parse_file(dir / "check.json", "check.json"), "check.json", d.blocks);
     d.inputs.push_back("check.json");
   }
-  if (fs::is_directory(dir / "experiments")) {
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(dir / "experiments"))
-      if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    if (!files.empty()) d.blocks.push_back(heading("Experiments"));
-    std::set<std::string> names;
-    for (const auto& p : files) {
-      const std::string name = "experiments/" + p.filename().string();
-      const json j = parse_file(p, name);
-      if (j.is_array()) {
-        for (std::size_t k = 0; k < j.size(); ++k) experiment_block(j[k], name, "/" + std::to_string(k), names, d.blocks);
-      } else {
-        experiment_block(j, name, "", names, d.blocks);
-      }
-      d.inputs.push_back(name);
-    }
-  }
+  if (fs::is_directory(dir / "experiments")) load_generic_folder(dir, "experiments", "Experiments", false, d);
   if (d.inputs.empty())
     throw ReportInputError(in_dir, "--in", in_dir, "a folder with rate.json, check.json or experiments/*.json");
+  validate_blocks(in_dir, d);
+  return d;
+}
+
+ReportData load_generic_results(const std::string& dir, const std::string& heading_text) {
+  ReportData d;
+  d.in_dir = dir;
+  if (!fs::is_directory(dir)) throw ReportInputError(dir, "folder", dir, "an existing folder");
+  load_generic_folder(fs::path(dir), "", heading_text, true, d);
+  if (d.inputs.empty()) throw ReportInputError(dir, "folder", dir, "a folder with figure, table or heatmap files (*.json)");
+  validate_blocks(dir, d);
+  return d;
+}
+
+namespace {
+void load_generic_folder(const fs::path& base, const std::string& sub, const std::string& heading_text, bool skip_untyped,
+                         ReportData& d) {
+  const fs::path folder = sub.empty() ? base : base / sub;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(folder))
+    if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  bool headed = false;
+  std::set<std::string> names;
+  for (const auto& p : files) {
+    const std::string name = sub.empty() ? p.filename().string() : sub + "/" + p.filename().string();
+    const json j = parse_file(p, name);
+    // Folders of other producers (the demos) also hold raw data files without a "kind": skipped there.
+    if (skip_untyped && !(j.is_array() || (j.is_object() && j.contains("kind")))) continue;
+    if (!headed && !heading_text.empty()) d.blocks.push_back(heading(heading_text));
+    headed = true;
+    if (j.is_array()) {
+      for (std::size_t k = 0; k < j.size(); ++k) experiment_block(j[k], name, "/" + std::to_string(k), names, d.blocks);
+    } else {
+      experiment_block(j, name, "", names, d.blocks);
+    }
+    d.inputs.push_back(name);
+  }
+}
+
+void validate_blocks(const std::string& in_dir, const ReportData& d) {
   // Validate the figures now, so that nothing is written for an invalid input.
   for (const auto& b : d.blocks) {
     try {
@@ -553,8 +583,8 @@ ReportData load_report(const std::string& in_dir) {
       throw ReportInputError(in_dir, "figure", b.figure.name + b.heatmap.name, e.what());
     }
   }
-  return d;
 }
+}  // namespace
 
 namespace {
 std::string read_bytes(const fs::path& p) {

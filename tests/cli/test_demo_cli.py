@@ -97,10 +97,19 @@ for args, why in ((["consensus", "--agents", "3"], "agents out of range"),
 
 # --- determinism -------------------------------------------------------------------------------
 a = demo("variance-reduction", "--seed", "7", sub="det")
-a_files = {n: open(os.path.join(a[4], n)).read() for n in sorted(os.listdir(a[4]))}
+a_files = {n: open(os.path.join(a[4], n), "rb").read() for n in sorted(os.listdir(a[4]))}
 b = demo("variance-reduction", "--seed", "7", sub="det")
-b_files = {n: open(os.path.join(b[4], n)).read() for n in sorted(os.listdir(b[4]))}
-check("same seed: identical output and files", a[0] == 0 and a[1] == b[1] and a_files == b_files)
+b_files = {n: open(os.path.join(b[4], n), "rb").read() for n in sorted(os.listdir(b[4]))}
+check("same seed: identical output and files (figures included)", a[0] == 0 and a[1] == b[1] and a_files == b_files)
+# Every figure / heat map file is rendered beside its data: SVG, PNG (signature) and PDF.
+for n, body in a_files.items():
+    doc = json.loads(body) if n.endswith(".json") else None
+    if isinstance(doc, dict) and doc.get("kind") in ("figure", "heatmap"):
+        stem = os.path.join(a[4], n[:-5])
+        ok = all(os.path.exists(stem + e) for e in (".svg", ".png", ".pdf", ".gp", ".dat"))
+        check(f"figure {n} rendered (svg, png, pdf, with its .gp and .dat)",
+              ok and open(stem + ".png", "rb").read(8) == b"\x89PNG\r\n\x1a\n" and b"<svg" in open(stem + ".svg", "rb").read(),
+              str(sorted(os.listdir(a[4]))))
 c = demo("variance-reduction", "--seed", "8", sub="det8")
 check("another seed: other numbers", c[0] == 0 and c[3] != a[3])
 
@@ -201,8 +210,8 @@ if rc == 0:
         check(f"natural-gradient: printed V_T[{name}] = figure", series(fv, name)["mean"][-1] == v[f"value_T[{name}]"])
     check("natural-gradient: NPG leaves the plateau faster than PG", v["value_T[NPG pinv]"] > v["value_T[PG]"] and
           v["value_T[NPG damped]"] > v["value_T[PG]"])
-    F, R = fm["values"], fm["rows"]
-    check("natural-gradient: Fisher matrix format", fm["kind"] == "matrix" and R == fm["cols"] == len(F))
+    F, R = fm["matrix"], fm["rows"]
+    check("natural-gradient: Fisher matrix format", fm["kind"] == "heatmap" and R == fm["cols"] == len(F))
     A = R // 5  # S = 5 states (index s*A + a)
     fmax = max(abs(x) for row in F for x in row)
     check("natural-gradient: Fisher symmetric", all(abs(F[i][j] - F[j][i]) <= 4 * EPS * fmax for i in range(R) for j in range(R)))
@@ -226,7 +235,7 @@ rc, out, err, v, d = demo("fisher-blocks")
 check("fisher-blocks runs", rc == 0, err)
 if rc == 0:
     fm = load(d, "fisher_blocks_product.json")
-    F, R, b = fm["values"], fm["rows"], int(v["agent_block_size"])
+    F, R, b = fm["matrix"], fm["rows"], int(v["agent_block_size"])
     off = max(abs(F[i][j]) for i in range(R) for j in range(R) if i // b != j // b)
     on = max(abs(F[i][j]) for i in range(R) for j in range(R) if i // b == j // b)
     check("fisher-blocks: printed off-block max = recomputed", off == v["max_off_block"] and on == v["max_in_block"])
@@ -234,7 +243,7 @@ if rc == 0:
           f"{off} > {v['off_block_tolerance']}")
     check("fisher-blocks: in-block entries far from zero", on > 1e6 * v["off_block_tolerance"])
     jm = load(d, "fisher_blocks_joint_state0.json")
-    J = jm["values"]
+    J = jm["matrix"]
     jmax = max(abs(J[i][k]) for i in range(jm["rows"]) for k in range(jm["cols"]) if i != k)
     check("fisher-blocks: joint softmax couples its actions", jmax == v["joint_state0_max_offdiagonal"] and
           jmax > 1e6 * v["off_block_tolerance"])

@@ -46,10 +46,10 @@ TEST(FigureData, MismatchedLengthsAreRejected) {
 
 TEST(FigureData, MatrixIsWrittenRowMajorAsNestedRows) {
   const json j = json::parse(matrix_json({.id = "m", .title = "t", .rows = 2, .cols = 3, .values = {1, 2, 3, 4, 5, 6}, .notes = "n"}));
-  EXPECT_EQ(j["kind"], "matrix");
+  EXPECT_EQ(j["kind"], "heatmap");
   EXPECT_EQ(j["rows"], 2);
   EXPECT_EQ(j["cols"], 3);
-  EXPECT_EQ(j["values"], json({{1.0, 2.0, 3.0}, {4.0, 5.0, 6.0}}));
+  EXPECT_EQ(j["matrix"], json({{1.0, 2.0, 3.0}, {4.0, 5.0, 6.0}}));
 }
 
 }  // namespace

@@ -59,8 +59,16 @@ class Ctx {
   }
   /// An integer key number (seeds: exact, not through a double).
   void integer(const std::string& name, std::uint64_t v) { out_ << "value: " << name << " = " << v << "\n"; }
-  void figure(const verify::Figure& f) { files_.emplace_back(f.id + ".json", verify::figure_json(f)); }
-  void matrix(const verify::MatrixFigure& m) { files_.emplace_back(m.id + ".json", verify::matrix_json(m)); }
+  void figure(const verify::Figure& f) {
+    files_.emplace_back(f.id + ".json", verify::figure_json(f));
+    figures_.push_back(verify::plot_figure(f));
+  }
+  void matrix(const verify::MatrixFigure& m) {
+    files_.emplace_back(m.id + ".json", verify::matrix_json(m));
+    heatmaps_.push_back(verify::plot_heatmap(m));
+  }
+  const std::vector<reports::Figure>& figures() const { return figures_; }
+  const std::vector<reports::Heatmap>& heatmaps() const { return heatmaps_; }
   /// A data file that is not a figure (e.g. raw states for recomputation).
   void data(const std::string& name, const std::string& text) { files_.emplace_back(name, text); }
   const std::vector<std::pair<std::string, std::string>>& files() const { return files_; }
@@ -68,6 +76,8 @@ class Ctx {
  private:
   const DemoOptions& o_;
   std::ostream& out_;
+  std::vector<reports::Figure> figures_;
+  std::vector<reports::Heatmap> heatmaps_;
   std::vector<std::pair<std::string, std::string>> files_;
 };
 
@@ -745,7 +755,17 @@ Command make_demo_command() {
       write_file_atomically(path, body);
       written += " " + name;
     }
+    // The figures, rendered with gnuplot beside their data (.dat, .gp, .svg, .png, .pdf).
+    std::string rendered, warnings;
+    auto note = [&](const reports::RenderResult& r) {
+      if (r.rendered) rendered += " " + r.name + ".{svg,png,pdf}";
+      else warnings += "warning: figure " + r.name + " not rendered: " + r.message + "\n";
+    };
+    for (const auto& f : ctx.figures()) note(reports::render(f, o.out));
+    for (const auto& h : ctx.heatmaps()) note(reports::render(h, o.out));
     out << text.str() << "figure data written to " << printable(o.out) << "/:" << printable(written) << "\n";
+    if (!rendered.empty()) out << "figures rendered in " << printable(o.out) << "/:" << printable(rendered) << "\n";
+    err << warnings;
     return kExitOk;
   };
   return c;

@@ -33,6 +33,7 @@ Command make_rate_command();
 Command make_report_command();
 Command make_demo_command();
 Command make_experiments_command();
+Command make_verify_command();
 
 /// Writes `text` to `path` atomically (temporary file in the same folder, then rename), so a
 /// failed run never leaves a partial file. Throws InvalidInput naming the path on failure.

@@ -53,6 +53,11 @@ struct ReportData {
 /// ReportInputError for a missing folder or a folder without any results file.
 ReportData load_report(const std::string& in_dir);
 
+/// The generic figure / table / heat-map files (FORMAT.md) directly in `dir` (e.g. a demo's
+/// output folder), under one heading; files without a "kind" (raw data) are skipped. Throws
+/// ReportInputError like load_report.
+ReportData load_generic_results(const std::string& dir, const std::string& heading_text);
+
 struct ReportOutput {
   std::vector<std::string> files;     ///< written, relative to out_dir
   std::vector<std::string> warnings;  ///< e.g. a figure gnuplot could not render

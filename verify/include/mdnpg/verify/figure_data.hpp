@@ -2,12 +2,17 @@
 // module renders with gnuplot.
 //   curve figure: {"kind":"figure","id","title","x_label","y_label","log_x","log_y",
 //                  "series":[{"name","x","mean","lo","hi"}],"notes"}  (lo = hi = mean: no band)
-//   matrix:       {"kind":"matrix","id","title","rows","cols","values":[[...]],"notes"}
-// Non-finite numbers are written as JSON null.
+//   heat map:     {"kind":"heatmap","id","title","x_label","y_label","rows","cols","matrix":[[...]],"notes"}
+// (the formats of reports/FORMAT.md, which `mdnpg report` and the demos render with gnuplot).
+// Non-finite numbers are written as JSON null. The files keep the exact numbers (tests recompute
+// from them); plot_figure / plot_heatmap give the gnuplot description of reports/plot.hpp, where
+// values a log axis cannot show (<= 0, e.g. an identity residual exactly 0) are left undrawn.
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include "mdnpg/reports/plot.hpp"
 
 namespace mdnpg::verify {
 
@@ -36,5 +41,9 @@ struct MatrixFigure {
 /// values do not have rows * cols entries.
 std::string figure_json(const Figure& f);
 std::string matrix_json(const MatrixFigure& m);
+
+/// The plot of a figure / heat map (reports::render writes .dat, .gp, .svg, .png, .pdf).
+reports::Figure plot_figure(const Figure& f);
+reports::Heatmap plot_heatmap(const MatrixFigure& m);
 
 }  // namespace mdnpg::verify
