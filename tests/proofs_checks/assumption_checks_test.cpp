@@ -391,7 +391,7 @@ TEST(AssumptionChecks, GroupIsRegisteredInOrder) {
 
 namespace mdnpg::proofs_checks {
 namespace {
-// The per-equation breakdown of the group on the default suite (for MAP_assumption.md; slow,
+// The per-equation breakdown of the group on the default suite (for proofs_checks/README.md; slow,
 // disabled: run with --gtest_also_run_disabled_tests --gtest_filter='*DefaultSuiteBreakdown').
 TEST(AssumptionChecks, DISABLED_DefaultSuiteBreakdown) {
   const auto ctx = make_suite("default", 0);
