@@ -26,6 +26,8 @@ std::vector<Statement> consensus_statements() {
       on_every_run("average tracking", "after eq. update compact form: ybar^{t+1} = vbar^t, thetabar^{t+1} = thetabar^t + eta dbar^t (CHECKLIST 4.2, 4.3)",
                    CheckKind::Identity, [](const RunInstance& r, const PaperConstants&) { return check_average_tracking(r); }),
       on_every_run("eig of H", "after Assumption assumption 4 (CHECKLIST 5.3)", CheckKind::PathwiseInequality, check_eig_of_h),
+      on_every_run("eig of H: ||F|| <= G", "the fact proved after eq. eig of H (CHECKLIST 5.3)", CheckKind::PathwiseInequality,
+                   check_fisher_norm_le_G),
       on_every_run("eq d", "proof of Lemma errorX, eq. eq d (CHECKLIST 6.1)", CheckKind::PathwiseInequality, check_eq_d),
       on_every_run("eqErrorX", "Lemma errorX part 1, eq. eqErrorX (CHECKLIST 6.2)", CheckKind::PathwiseInequality, check_error_x),
       on_every_run("eqErrorX2", "Lemma errorX part 2, eq. eqErrorX2 (CHECKLIST 6.3)", CheckKind::PathwiseInequality, check_error_x2),

@@ -66,6 +66,9 @@ std::vector<Statement> model_statements() {
          append(all, check_momentum_mean(tiny_run(ctx.seed), 6, paper_momentum_estimator()));
          return all;
        }},
+      {"opti 1", "Section 2.1.3, eq. opti 1: the PG step theta + eta grad V minimizes the linearized proximal problem (CHECKLIST 2.4)",
+       CheckKind::Identity,
+       [](const SuiteContext& ctx) { return check_opti_1(all_points(ctx), paper_pg_update(), ctx.seed); }},
       {"npg optimization", "Section 2.1.3, eqs. penalized KL and npg optimization: KL(p_theta||p_theta+delta) vs delta^T F delta (CHECKLIST 2.4)",
        CheckKind::Identity,
        [](const SuiteContext& ctx) { return check_npg_optimization(all_points(ctx), trajectory_fisher(), ctx.seed); }},

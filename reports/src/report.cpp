@@ -401,21 +401,34 @@ void check_blocks(const json& j, const std::string& file, std::vector<Block>& bl
   tb.kind = Block::Kind::Table;
   tb.table.id = "checks";
   tb.table.title = "Statements: verdict, worst ratio lhs/rhs and the witness of the worst case";
-  tb.table.columns = {"label", "kind", "verdict", "worst ratio", "witness", "reference"};
-  std::map<std::string, int> counts;
+  tb.table.columns = {"label", "role", "kind", "verdict", "worst ratio", "witness", "reference"};
+  // Counted per role (claim of the paper / condition on the suite's parameters / informative
+  // evaluation outside a condition), as `mdnpg check` prints them: a failed condition is not a
+  // finding about the paper.
+  std::map<std::string, std::map<std::string, int>> counts;
   for (std::size_t k = 0; k < st.size(); ++k) {
     const std::string p = "/statements/" + std::to_string(k);
     const auto& s = st[k];
     const std::string verdict = r.str(s, p, "verdict");
-    ++counts[verdict];
+    const std::string role = s.contains("role") ? r.str(s, p, "role") : "claim";
+    ++counts[role][verdict];
     std::string witness;
     if (s.contains("worst") && s.at("worst").is_object()) witness = r.str(s.at("worst"), p + "/worst", "witness", false);
     if (s.contains("error")) witness = "error: " + cell_text(s.at("error"));
     const double ratio = s.contains("worst_ratio") ? r.number(s.at("worst_ratio"), p + "/worst_ratio") : kNaN;
-    tb.table.rows.push_back({r.str(s, p, "label"), r.str(s, p, "kind", false), verdict, fmt(ratio), witness, r.str(s, p, "reference", false)});
+    tb.table.rows.push_back({r.str(s, p, "label"), role, r.str(s, p, "kind", false), verdict, fmt(ratio), witness,
+                             r.str(s, p, "reference", false)});
   }
-  std::string summary = std::to_string(st.size()) + " statements:";
-  for (const auto& [v, c] : counts) summary += " " + std::to_string(c) + " " + v + ";";
+  std::string summary = std::to_string(st.size()) + " statements.";
+  const std::pair<const char*, const char*> roles[] = {
+      {"claim", "Claims of the paper (a failure is a finding about the paper)"},
+      {"condition", "Conditions of results on the suite's parameters (a failure: the run is outside the result)"},
+      {"informative", "Bounds evaluated outside their conditions (not claimed by the paper)"}};
+  for (const auto& [role, meaning] : roles) {
+    if (!counts.count(role)) continue;
+    summary += std::string(" ") + meaning + ":";
+    for (const auto& [v, c] : counts[role]) summary += " " + std::to_string(c) + " " + v + ";";
+  }
   blocks.push_back(paragraph(summary));
   blocks.push_back(tb);
 }

@@ -82,6 +82,8 @@ TEST(ChecksTest, WrongConstantsMakeThePathwiseBoundsFail) {
   bad = c;
   bad.G = 0.05;
   EXPECT_GT(summarize(check_eig_of_h(r, bad)).violations, 0);
+  EXPECT_GT(summarize(check_fisher_norm_le_G(r, bad)).violations, 0);
+  EXPECT_EQ(summarize(check_fisher_norm_le_G(r, c)).violations, 0);
 }
 
 }  // namespace

@@ -117,6 +117,18 @@ TEST(ModelChecksTest, NpgOptimizationQuadraticIsOffByOneHalf) {
   EXPECT_EQ(wrong.violations, 3);
 }
 
+TEST(ModelChecksTest, Opti1PgStepMinimizesTheProximalProblem) {
+  const auto pts = tiny_points(kSeed, 3);
+  const auto ok = summarize(check_opti_1(pts, paper_pg_update(), kSeed));
+  EXPECT_EQ(ok.evaluated, 3 * 3 * 2);  // 3 points x 3 step sizes x (stationarity, minimality)
+  EXPECT_EQ(ok.violations, 0) << ok.worst.witness;
+  // Negative control: a step twice as long is not the minimizer (stationarity fails: grad f = g).
+  const PgMinimizer twice = [](const Eigen::VectorXd& th, const Eigen::VectorXd& g, double eta) -> Eigen::VectorXd {
+    return th + 2 * eta * g;
+  };
+  EXPECT_GT(summarize(check_opti_1(pts, twice, kSeed)).violations, 0);
+}
+
 TEST(ModelChecksTest, NpgRangeConditionHoldsAndFailsOffTheRange) {
   const auto pts = tiny_points(kSeed, 3);
   EXPECT_EQ(summarize(check_npg_range(pts, nullptr)).violations, 0);

@@ -37,5 +37,7 @@ std::vector<CheckResult> check_error_x(const RunInstance& r, const PaperConstant
 std::vector<CheckResult> check_error_x2(const RunInstance& r, const PaperConstants& c);
 /// `eig of H`: ||F_i(theta_i^t)|| <= G (the fact behind 1/G <= H), per agent and t, exact Fisher.
 std::vector<CheckResult> check_eig_of_h(const RunInstance& r, const PaperConstants& c);
+/// The fact proved after `eig of H`: ||F(theta)|| <= G, per agent and t, undamped exact Fisher.
+std::vector<CheckResult> check_fisher_norm_le_G(const RunInstance& r, const PaperConstants& c);
 
 }  // namespace mdnpg::proofs_checks

@@ -108,6 +108,14 @@ MomentumEstimator paper_momentum_estimator();      ///< lib's core::momentum_est
 MomentumEstimator unweighted_momentum_estimator(); ///< negative control: omega replaced by 1
 std::vector<CheckResult> check_momentum_mean(const RunInstance& r, int max_steps, const MomentumEstimator& estimate);
 
+/// `opti 1`: theta^t + eta grad V(theta^t) minimizes <-grad V, theta - theta^t> + ||theta - theta^t||^2/(2 eta):
+/// stationarity of the claimed minimizer and f(theta* + delta) - f(theta*) = ||delta||^2/(2 eta),
+/// with the exact gradient, eta in {1e-3, 0.05, 1}. `minimizer` is the update under test
+/// (paper_pg_update(); a wrong update is the negative control).
+using PgMinimizer = std::function<Eigen::VectorXd(const Eigen::VectorXd& theta, const Eigen::VectorXd& grad, double eta)>;
+PgMinimizer paper_pg_update();
+std::vector<CheckResult> check_opti_1(const std::vector<ModelPoint>& points, const PgMinimizer& minimizer, std::uint64_t seed);
+
 /// `npg optimization` (with `penalized KL`): the exact trajectory KL(p_theta || p_{theta+s u}) (B9)
 /// against the paper's quadratic (s u)^T F (s u) and against (1/2)(s u)^T F (s u), F = `fisher`
 /// (the trajectory Fisher H F_avg of `fim 2` by default), for s -> 0 (Richardson limit of the
