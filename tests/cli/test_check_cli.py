@@ -49,6 +49,10 @@ with tempfile.TemporaryDirectory() as d:
                        (["--seed", "-3"], "--seed"), (["--seed", "99999999999999999999999"], "--seed")]:
         rc, out, err = run("check", *args, "--json", bad)
         check(f"exit 2: {what}", rc == 2 and out == "" and what in err and not os.path.exists(bad), f"rc={rc} err={err[:300]}")
+    okj = os.path.join(d, "ok.json")
+    rc, out, err = run("check", "--suite", "quick", "--only", "key eq", "--json", okj, "--csv", os.path.join(d, "no", "such", "x.csv"))
+    check("unwritable --csv: exit 2, and the JSON is not written either", rc == 2 and not os.path.exists(okj) and "x.csv" in err,
+          f"rc={rc} {err[:200]}")
     rc, out, err = run("check", "--only", "x\x1b[2Jy")
     check("hostile --only value escaped on stderr", rc == 2 and "\x1b" not in err and "\\x1b" in err, err)
 finish()

@@ -15,6 +15,7 @@
 #include "mdnpg/proofs_checks/suite.hpp"
 #include "mdnpg/proofs_checks/theorem_checks.hpp"
 #include "mdnpg/tabular/error.hpp"
+#include "mdnpg/verify/rate.hpp"
 #include "text_util.hpp"
 
 namespace mdnpg::cli {
@@ -150,8 +151,10 @@ Command make_check_command() {
     }
     text << "\n  " << errors << " could not be computed\n";
     j["summary"] = {{"statements", count}, {"errors", errors}, {"by_role", by_role}};
-    if (!json_file.empty()) write_file_atomically(json_file, j.dump(1) + "\n");
-    if (!csv_file.empty()) write_file_atomically(csv_file, csv.str());
+    std::vector<std::pair<std::string, std::string>> files;
+    if (!json_file.empty()) files.emplace_back(json_file, j.dump(1) + "\n");
+    if (!csv_file.empty()) files.emplace_back(csv_file, csv.str());
+    verify::write_files_atomically(files);  // both or neither
     out << text.str();
     return errors > 0 ? kExitInternal : kExitOk;
   };

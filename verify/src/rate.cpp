@@ -407,6 +407,35 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   }
 }
 
+void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files) {
+  // Every temporary first: a path that cannot be written leaves none of the outputs behind.
+  static std::atomic<unsigned long> counter{0};
+  std::vector<std::string> tmps;
+  auto cleanup = [&] {
+    for (const auto& t : tmps) std::remove(t.c_str());
+  };
+  for (const auto& [path, text] : files) {
+    const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) {
+      cleanup();
+      throw InvalidInput(path, "output file", "", path, "a writable path");
+    }
+    tmps.push_back(tmp);
+    f << text;
+    f.flush();
+    if (!f) {
+      cleanup();
+      throw InvalidInput(path, "output file", "", path, "writable to the end (disk full?)");
+    }
+  }
+  for (std::size_t k = 0; k < files.size(); ++k)
+    if (std::rename(tmps[k].c_str(), files[k].first.c_str()) != 0) {
+      cleanup();
+      throw InvalidInput(files[k].first, "output file", "", files[k].first, "renamable into place");
+    }
+}
+
 // --- the sweep --------------------------------------------------------------------------------
 
 namespace {

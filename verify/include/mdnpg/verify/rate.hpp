@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -220,5 +221,8 @@ std::string to_csv(const RateStudyResult& r);
 /// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
 /// Throws InvalidInput naming the path on failure.
 void write_file_atomically(const std::string& path, const std::string& text);
+/// Several outputs of one command: all are written to temporaries first, then renamed, so a path
+/// that cannot be written leaves none of them (no partial output).
+void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files);
 
 }  // namespace mdnpg::verify
