@@ -16,30 +16,13 @@
 namespace mdnpg::proofs_checks {
 namespace {
 
-Eigen::MatrixXd topology_W(const std::string& topology, int n, std::string& description) {
-  graph::TopologySpec spec;
-  spec.name = topology;
-  spec.num_agents = n;
-  const auto t = graph::make_topology(spec);
-  description = t.description;
-  return Eigen::MatrixXd(graph::mixing_matrix(t.graph, graph::parse_weight_scheme(*t.fixed_scheme)));
-}
-
 core::AgentModels small_garnets(int n, std::uint64_t seed) {
-  const tabular::GarnetOptions g{.num_states = 4, .num_actions = 2, .branching = 2, .gamma = 0.9, .horizon = 5};
-  core::AgentModels m;
-  for (int i = 0; i < n; ++i) {
-    auto gi = g;
-    gi.seed = derive_seed(seed, 7100 + static_cast<std::uint64_t>(i));
-    m.mdps.push_back(tabular::garnet(gi));
-  }
-  m.parametrization = tabular::SoftmaxParametrization::tabular(g.num_states, g.num_actions);
-  return m;
+  return garnets(n, {.num_states = 4, .num_actions = 2, .branching = 2, .gamma = 0.9, .horizon = 5}, seed, 7100);
 }
 
 RunInstance condition_run(const std::string& topology, double damping, int T, std::uint64_t seed, bool exact_gradient = false) {
   std::string graph_desc;
-  const auto W = topology_W(topology, 5, graph_desc);
+  const auto W = paper_W(topology, 5, graph_desc);
   core::MdnpgOptions o;
   o.iterations = T;
   o.preconditioner.damping = damping;

@@ -6,8 +6,6 @@
 #include "mdnpg/tabular/random.hpp"
 
 namespace mdnpg::proofs_checks {
-namespace {
-
 Eigen::MatrixXd paper_W(const std::string& topology, int n, std::string& description) {
   graph::TopologySpec spec;
   spec.name = topology;
@@ -17,16 +15,18 @@ Eigen::MatrixXd paper_W(const std::string& topology, int n, std::string& descrip
   return Eigen::MatrixXd(graph::mixing_matrix(t.graph, graph::parse_weight_scheme(*t.fixed_scheme)));
 }
 
-core::AgentModels garnets(int n, const tabular::GarnetOptions& g, std::uint64_t seed) {
+core::AgentModels garnets(int n, const tabular::GarnetOptions& g, std::uint64_t seed, std::uint64_t first_stream) {
   core::AgentModels m;
   for (int i = 0; i < n; ++i) {
     auto gi = g;
-    gi.seed = derive_seed(seed, 100 + static_cast<std::uint64_t>(i));
+    gi.seed = derive_seed(seed, first_stream + static_cast<std::uint64_t>(i));
     m.mdps.push_back(tabular::garnet(gi));
   }
   m.parametrization = tabular::SoftmaxParametrization::tabular(g.num_states, g.num_actions);
   return m;
 }
+
+namespace {
 
 std::string params(const core::MdnpgOptions& o) {
   return "eta=" + format_value(o.step_size) + ", beta=" + format_value(o.momentum) + ", B=" + std::to_string(o.batch_size) +
@@ -52,7 +52,7 @@ SuiteContext make_suite(const std::string& suite, std::uint64_t seed) {
   for (const std::string topo : {"paper-ring", "paper-dense", "paper-bipartite"}) {
     std::string graph_desc;
     const auto W = paper_W(topo, 5, graph_desc);
-    ctx.runs.push_back(make_run_instance(garnets(5, g, seed), W, o, std::vector<double>(18, 0.0),
+    ctx.runs.push_back(make_run_instance(garnets(5, g, seed, 100), W, o, std::vector<double>(18, 0.0),
                                          "5 garnets(S=6,A=3,b=3,H=8,gamma=0.9) on " + graph_desc + ", " + params(o)));
   }
   if (suite != "quick") {
@@ -81,7 +81,7 @@ SuiteContext make_suite(const std::string& suite, std::uint64_t seed) {
   auto oe = o;
   oe.iterations = suite == "quick" ? 6 : 12;
   e.description = "5 garnets(S=4,A=2,b=2,H=5,gamma=0.9) on " + graph_desc + ", " + params(oe) + " (root), R=" + std::to_string(R);
-  const auto models = garnets(5, small, seed);
+  const auto models = garnets(5, small, seed, 100);
   for (int k = 0; k < R; ++k) {
     oe.seed = derive_seed(seed, 1000 + static_cast<std::uint64_t>(k));
     e.runs.push_back(make_run_instance(models, W, oe, std::vector<double>(8, 0.0),

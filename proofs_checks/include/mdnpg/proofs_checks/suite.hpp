@@ -18,6 +18,7 @@
 
 #include "mdnpg/proofs_checks/check_result.hpp"
 #include "mdnpg/proofs_checks/instance.hpp"
+#include "mdnpg/tabular/environments.hpp"
 
 namespace mdnpg::proofs_checks {
 
@@ -40,6 +41,12 @@ struct SuiteContext {
 /// of a small configuration for the Monte Carlo statements. quick: short runs, small ensembles;
 /// full: longer runs and larger ensembles. Throws InvalidInput for an unknown suite name.
 SuiteContext make_suite(const std::string& suite, std::uint64_t seed);
+
+/// The mixing matrix of a named topology with its fixed weight scheme (the paper-* topologies: the
+/// released code's W); `description` receives the topology's description.
+Eigen::MatrixXd paper_W(const std::string& topology, int n, std::string& description);
+/// n Garnets with options g, agent i's seed derive_seed(seed, first_stream + i), tabular softmax.
+core::AgentModels garnets(int n, const tabular::GarnetOptions& g, std::uint64_t seed, std::uint64_t first_stream);
 
 /// One labelled statement of the paper.
 struct Statement {
