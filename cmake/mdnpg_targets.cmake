@@ -9,8 +9,12 @@ target_compile_options(mdnpg_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
 # Sanitizers: one INTERFACE target, linked PUBLIC so that every binary links the runtimes.
 add_library(mdnpg_sanitize INTERFACE)
 if(MDNPG_SANITIZE)
+  # -Wno-maybe-uninitialized: GCC documents that the sanitizers' instrumentation makes this
+  # flow-sensitive warning report false positives (seen in libstdc++'s std::regex and
+  # std::function at RelWithDebInfo); the release build (-O3, -Werror) keeps the warning.
   target_compile_options(mdnpg_sanitize INTERFACE -fsanitize=address,undefined
-                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                         $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   target_link_options(mdnpg_sanitize INTERFACE -fsanitize=address,undefined)
 endif()
 

@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 #include <unistd.h>
 
@@ -87,10 +86,13 @@ TEST(Report, FromATinySweep) {
       EXPECT_TRUE(fs::exists(out / "figures" / (std::string(stem) + ext))) << stem << ext;
   // Every file the Markdown references exists.
   const auto md = slurp(out / "report.md");
-  const std::regex link(R"(\]\((figures/[^)]+)\))");
+  // Links "](figures/NAME)" (a plain scan: std::regex trips GCC 12's -Wmaybe-uninitialized under ASan).
   int links = 0;
-  for (auto it = std::sregex_iterator(md.begin(), md.end(), link); it != std::sregex_iterator(); ++it, ++links)
-    EXPECT_TRUE(fs::exists(out / (*it)[1].str())) << (*it)[1].str();
+  for (auto at = md.find("](figures/"); at != std::string::npos; at = md.find("](figures/", at + 1), ++links) {
+    const auto end = md.find(')', at + 2);
+    const std::string target = md.substr(at + 2, end - (at + 2));
+    EXPECT_TRUE(fs::exists(out / target)) << target;
+  }
   EXPECT_EQ(links, 5);
   for (const auto& e : fs::directory_iterator(out / "figures")) {
     const auto bytes = slurp(e.path());
