@@ -392,6 +392,41 @@ void rate_blocks(const json& j, const std::string& file, std::vector<Block>& blo
 
 // --- check.json -------------------------------------------------------------------------------
 
+/// The details of one statement's worst case (everything check.json records about it), for the
+/// witness section the checks table links to.
+std::string witness_text(const Reader& r, const json& s, const std::string& p, const std::string& label, const std::string& verdict,
+                         double ratio) {
+  std::ostringstream os;
+  os << label << ": " << verdict;
+  if (std::isfinite(ratio)) os << ", worst ratio lhs/rhs " << fmt(ratio, 6);
+  os << ".";
+  const std::string equation = r.str(s, p, "equation", false);
+  if (!equation.empty()) os << " Statement: " << equation << ".";
+  if (s.contains("evaluated") && s.at("evaluated").is_number()) os << " Evaluated " << cell_text(s.at("evaluated"));
+  if (s.contains("violations") && s.at("violations").is_number()) os << ", violations " << cell_text(s.at("violations"));
+  os << ".";
+  if (s.contains("worst") && s.at("worst").is_object()) {
+    const auto& w = s.at("worst");
+    const std::string wp = p + "/worst";
+    const char* keys[] = {"lhs", "rhs", "slack", "tolerance", "ci_low", "ci_high", "samples"};
+    bool any = false;
+    for (const char* k : keys) {
+      if (!w.contains(k) || w.at(k).is_null()) continue;
+      os << (any ? ", " : " Worst case: ") << k << " = " << fmt(r.number(w.at(k), wp + "/" + k), 10);
+      any = true;
+    }
+    if (any) os << ".";
+    const std::string wit = r.str(w, wp, "witness", false);
+    if (!wit.empty()) os << " Witness: " << wit;
+  }
+  if (s.contains("error")) os << " Error: " << cell_text(s.at("error")) << ".";
+  const std::string ref = r.str(s, p, "reference", false);
+  if (!ref.empty()) os << " Reference: " << ref << ".";
+  const std::string rerun = r.str(s, p, "rerun", false);
+  if (!rerun.empty()) os << " Rerun: " << rerun;
+  return os.str();
+}
+
 void check_blocks(const json& j, const std::string& file, std::vector<Block>& blocks) {
   const Reader r{file};
   const auto& st = r.at(j, "", "statements");
@@ -400,8 +435,10 @@ void check_blocks(const json& j, const std::string& file, std::vector<Block>& bl
   Block tb;
   tb.kind = Block::Kind::Table;
   tb.table.id = "checks";
-  tb.table.title = "Statements: verdict, worst ratio lhs/rhs and the witness of the worst case";
+  tb.table.title = "Statements: verdict, worst ratio lhs/rhs and a link to the witness of the worst case";
   tb.table.columns = {"label", "role", "kind", "verdict", "worst ratio", "witness", "reference"};
+  tb.table.link_column = 5;
+  std::vector<Block> witnesses;
   // Counted per role (claim of the paper / condition on the suite's parameters / informative
   // evaluation outside a condition), as `mdnpg check` prints them: a failed condition is not a
   // finding about the paper.
@@ -409,15 +446,19 @@ void check_blocks(const json& j, const std::string& file, std::vector<Block>& bl
   for (std::size_t k = 0; k < st.size(); ++k) {
     const std::string p = "/statements/" + std::to_string(k);
     const auto& s = st[k];
+    const std::string label = r.str(s, p, "label");
     const std::string verdict = r.str(s, p, "verdict");
     const std::string role = s.contains("role") ? r.str(s, p, "role") : "claim";
     ++counts[role][verdict];
-    std::string witness;
-    if (s.contains("worst") && s.at("worst").is_object()) witness = r.str(s.at("worst"), p + "/worst", "witness", false);
-    if (s.contains("error")) witness = "error: " + cell_text(s.at("error"));
     const double ratio = s.contains("worst_ratio") ? r.number(s.at("worst_ratio"), p + "/worst_ratio") : kNaN;
-    tb.table.rows.push_back({r.str(s, p, "label"), role, r.str(s, p, "kind", false), verdict, fmt(ratio), witness,
+    // The anchor is generated from the row index (never from the file), so it needs no escaping.
+    const std::string anchor = "witness-" + std::to_string(k + 1);
+    tb.table.rows.push_back({label, role, r.str(s, p, "kind", false), verdict, fmt(ratio), s.contains("error") ? "error" : "witness",
                              r.str(s, p, "reference", false)});
+    tb.table.link_targets.push_back(anchor);
+    Block w = paragraph(witness_text(r, s, p, label, verdict, ratio));
+    w.anchor = anchor;
+    witnesses.push_back(std::move(w));
   }
   std::string summary = std::to_string(st.size()) + " statements.";
   const std::pair<const char*, const char*> roles[] = {
@@ -431,15 +472,26 @@ void check_blocks(const json& j, const std::string& file, std::vector<Block>& bl
   }
   blocks.push_back(paragraph(summary));
   blocks.push_back(tb);
+  blocks.push_back(heading("Witnesses of the checks"));
+  blocks.push_back(paragraph("One entry per statement of the table above: the worst case's numbers, the configuration that "
+                             "produced it (enough to reproduce it) and the command that reruns the statement alone."));
+  for (auto& w : witnesses) blocks.push_back(std::move(w));
 }
 
 // --- experiments/*.json -----------------------------------------------------------------------
+
+/// A figure's caption: its title, then the document's notes (what is drawn, how, from what).
+std::string caption(const std::string& title, const std::string& notes) {
+  if (notes.empty()) return title;
+  return title + (title.empty() || title.back() == '.' ? " " : ". ") + notes;
+}
 
 void experiment_block(const json& j, const std::string& file, const std::string& path, std::set<std::string>& names,
                       std::vector<Block>& blocks) {
   const Reader r{file};
   const std::string kind = r.str(j, path, "kind");
   const std::string id = r.str(j, path, "id");
+  const std::string notes = r.str(j, path, "notes", false);
   std::string stem = file_stem("exp_" + id);
   for (int k = 2; names.count(stem) > 0; ++k) stem = file_stem("exp_" + id).substr(0, 58) + "_" + std::to_string(k);
   names.insert(stem);
@@ -476,7 +528,7 @@ void experiment_block(const json& j, const std::string& file, const std::string&
       f.series.push_back(s);
     }
     b.kind = Block::Kind::Figure;
-    b.text = f.title;
+    b.text = caption(f.title, notes);
   } else if (kind == "table") {
     Table& t = b.table;
     t.id = id;
@@ -516,11 +568,12 @@ void experiment_block(const json& j, const std::string& file, const std::string&
       h.matrix.push_back(row);
     }
     b.kind = Block::Kind::Heatmap;
-    b.text = h.title;
+    b.text = caption(h.title, notes);
   } else {
     r.fail(path + "/kind", j.at("kind"), "\"figure\", \"table\" or \"heatmap\"");
   }
   blocks.push_back(b);
+  if (b.kind == Block::Kind::Table && !notes.empty()) blocks.push_back(paragraph(notes));
 }
 }  // namespace
 
@@ -618,13 +671,26 @@ void write_bytes(const fs::path& p, const std::string& text) {
   fs::rename(tmp, p);
 }
 
+/// The in-report link target of cell (r, c), or "" (Table::link_column / link_targets).
+const std::string& link_target(const Table& t, std::size_t r, std::size_t c) {
+  static const std::string none;
+  if (t.link_column < 0 || c != static_cast<std::size_t>(t.link_column) || r >= t.link_targets.size()) return none;
+  return t.link_targets[r];
+}
+
 void html_table(std::ostringstream& h, const Table& t) {
   h << "<table>\n<caption>" << escape_html(t.title) << "</caption>\n<thead><tr>";
   for (const auto& c : t.columns) h << "<th>" << escape_html(c) << "</th>";
   h << "</tr></thead>\n<tbody>\n";
-  for (const auto& row : t.rows) {
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
     h << "<tr>";
-    for (const auto& c : row) h << "<td>" << escape_html(c) << "</td>";
+    for (std::size_t c = 0; c < t.rows[r].size(); ++c) {
+      const std::string& target = link_target(t, r, c);
+      if (target.empty())
+        h << "<td>" << escape_html(t.rows[r][c]) << "</td>";
+      else
+        h << "<td><a href=\"#" << target << "\">" << escape_html(t.rows[r][c]) << "</a></td>";
+    }
     h << "</tr>\n";
   }
   h << "</tbody>\n</table>\n";
@@ -636,9 +702,15 @@ void md_table(std::ostringstream& m, const Table& t) {
   m << "\n|";
   for (std::size_t k = 0; k < t.columns.size(); ++k) m << " --- |";
   m << "\n";
-  for (const auto& row : t.rows) {
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
     m << "|";
-    for (const auto& c : row) m << " " << escape_markdown(c) << " |";
+    for (std::size_t c = 0; c < t.rows[r].size(); ++c) {
+      const std::string& target = link_target(t, r, c);
+      if (target.empty())
+        m << " " << escape_markdown(t.rows[r][c]) << " |";
+      else
+        m << " [" << escape_markdown(t.rows[r][c]) << "](#" << target << ") |";
+    }
     m << "\n";
   }
   m << "\n";
@@ -670,8 +742,13 @@ ReportOutput write_report(const ReportData& data, const std::string& out_dir) {
         m << "## " << escape_markdown(b.text) << "\n\n";
         break;
       case Block::Kind::Paragraph:
-        h << "<p>" << escape_html(b.text) << "</p>\n";
-        m << escape_markdown(b.text) << "\n\n";
+        if (b.anchor.empty()) {
+          h << "<p>" << escape_html(b.text) << "</p>\n";
+          m << escape_markdown(b.text) << "\n\n";
+        } else {  // anchors are generated ([a-z0-9-]), not taken from a file
+          h << "<p id=\"" << b.anchor << "\">" << escape_html(b.text) << "</p>\n";
+          m << "<a id=\"" << b.anchor << "\"></a>" << escape_markdown(b.text) << "\n\n";
+        }
         break;
       case Block::Kind::Table:
         html_table(h, b.table);

@@ -119,11 +119,35 @@ TEST(Report, FromATinySweep) {
   // Hostile strings are escaped: no script element, the text is there as entities.
   EXPECT_EQ(html.find("<script"), std::string::npos);
   EXPECT_NE(html.find("&lt;/script&gt;&lt;script&gt;alert(1)&lt;/script&gt;&quot;; system(&quot;rm&quot;)"), std::string::npos);
-  // Markdown: every '<' is backslash-escaped (CommonMark then shows it as text, never as HTML).
+  // Markdown: every '<' is backslash-escaped (CommonMark then shows it as text, never as HTML),
+  // except the report's own generated anchors <a id="witness-N"></a> (digits only).
+  int anchors = 0;
   for (std::size_t p = md.find('<'); p != std::string::npos; p = md.find('<', p + 1)) {
+    if (md.compare(p, 15, "<a id=\"witness-") == 0) {
+      const auto close = md.find("\"></a>", p);
+      ASSERT_NE(close, std::string::npos);
+      const std::string digits = md.substr(p + 15, close - (p + 15));
+      EXPECT_EQ(digits.find_first_not_of("0123456789"), std::string::npos) << digits;
+      ++anchors;
+      p = close + 3;  // past the "</a" of the anchor
+      continue;
+    }
     ASSERT_GT(p, 0u);
     EXPECT_EQ(md[p - 1], '\\') << md.substr(p > 20 ? p - 20 : 0, 40);
   }
+  // The checks table links each statement to its witness, in both formats; every link has its
+  // target (2 statements in check.json).
+  EXPECT_EQ(anchors, 2);
+  for (const char* k : {"1", "2"}) {
+    const std::string id = std::string("witness-") + k;
+    EXPECT_NE(md.find("](#" + id + ")"), std::string::npos) << id;
+    EXPECT_NE(html.find("<a href=\"#" + id + "\">"), std::string::npos) << id;
+    EXPECT_NE(html.find("<p id=\"" + id + "\">"), std::string::npos) << id;
+  }
+  EXPECT_EQ(html.find("witness-3"), std::string::npos);  // negative control: no link without a statement
+  // The witness section carries the full witness (escaped) and the error message.
+  EXPECT_NE(html.find("Witness: t = 3 &lt;/script&gt;"), std::string::npos);
+  EXPECT_NE(html.find("Error: boom"), std::string::npos);
   EXPECT_NE(md.find("\\</script\\>"), std::string::npos);
   // In the gnuplot script the hostile legend is one escaped single-quoted literal.
   std::string gp;

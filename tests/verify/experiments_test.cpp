@@ -5,7 +5,10 @@
 // reruns, or on which experiments ran before; invalid options throw InvalidInput.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <functional>
 #include <map>
+#include <stdexcept>
 
 #include "mdnpg/tabular/environments.hpp"
 #include "mdnpg/tabular/error.hpp"
@@ -52,45 +55,136 @@ double mean_value_at_zero(const std::vector<tabular::TabularMdp>& mdps,
   return v;
 }
 
+/// The objects of an experiment's document (one object, or an array of them).
+std::vector<json> objects_of(const json& d) {
+  if (d.is_array()) return {d.begin(), d.end()};
+  return {d};
+}
+
 TEST(Experiments, EveryDocumentFollowsThePinnedFormat) {
   for (const auto& [name, r] : all_results()) {
     SCOPED_TRACE(name);
-    const json& d = r.document;
-    ASSERT_EQ(d.at("id"), name);
     EXPECT_FALSE(r.summary.empty());
     // Round trip through text: the file's contents parse back to the same document.
-    EXPECT_EQ(json::parse(d.dump(1)), d);
-    EXPECT_TRUE(d.at("notes").is_string());
-    EXPECT_TRUE(d.at("title").is_string());
-    if (d.at("kind") == "table") {
-      const auto& cols = d.at("columns");
-      ASSERT_GE(cols.size(), 2u);
-      ASSERT_FALSE(d.at("rows").empty());
-      for (const auto& row : d.at("rows")) {
-        ASSERT_EQ(row.size(), cols.size());
-        EXPECT_TRUE(row[0].is_string());
-        for (std::size_t j = 1; j < row.size(); ++j) EXPECT_TRUE(row[j].is_number());
-      }
-      continue;
+    EXPECT_EQ(json::parse(r.document.dump(1)), r.document);
+    const auto objs = objects_of(r.document);
+    ASSERT_FALSE(objs.empty());
+    if (!r.document.is_array()) {
+      EXPECT_EQ(r.document.at("id"), name);
     }
-    ASSERT_EQ(d.at("kind"), "figure");
-    for (const char* k : {"x_label", "y_label"}) EXPECT_TRUE(d.at(k).is_string());
-    EXPECT_EQ(d.at("log_x"), false);
-    EXPECT_EQ(d.at("log_y"), false);
-    ASSERT_GE(d.at("series").size(), 3u);
-    for (const auto& s : d.at("series")) {
-      const auto n = s.at("x").size();
-      ASSERT_EQ(n, 4u);  // t = 0..T with T = 3
-      ASSERT_EQ(s.at("mean").size(), n);
-      ASSERT_EQ(s.at("lo").size(), n);
-      ASSERT_EQ(s.at("hi").size(), n);
-      for (std::size_t t = 0; t < n; ++t) {
-        EXPECT_EQ(s["x"][t].get<int>(), static_cast<int>(t));
-        EXPECT_LE(s["lo"][t].get<double>(), s["mean"][t].get<double>());
-        EXPECT_LE(s["mean"][t].get<double>(), s["hi"][t].get<double>());
+    for (const json& d : objs) {
+      SCOPED_TRACE(d.at("id").get<std::string>());
+      EXPECT_TRUE(d.at("notes").is_string());
+      EXPECT_TRUE(d.at("title").is_string());
+      if (d.at("kind") == "table") {
+        const auto& cols = d.at("columns");
+        ASSERT_GE(cols.size(), 2u);
+        ASSERT_FALSE(d.at("rows").empty());
+        for (const auto& row : d.at("rows")) {
+          ASSERT_EQ(row.size(), cols.size());
+          EXPECT_TRUE(row[0].is_string());
+          for (std::size_t j = 1; j < row.size(); ++j) EXPECT_TRUE(row[j].is_number());
+        }
+        continue;
       }
-      // Two seeds and stochastic estimators: the band is not degenerate after the first step.
-      EXPECT_LT(s["lo"][n - 1].get<double>(), s["hi"][n - 1].get<double>()) << s.at("name");
+      if (d.at("kind") == "heatmap") {
+        const auto& m = d.at("matrix");
+        ASSERT_FALSE(m.empty());
+        for (const auto& row : m) EXPECT_EQ(row.size(), m[0].size());
+        continue;
+      }
+      ASSERT_EQ(d.at("kind"), "figure");
+      for (const char* k : {"x_label", "y_label"}) EXPECT_TRUE(d.at(k).is_string());
+      const bool log_y = d.at("log_y").get<bool>();
+      ASSERT_GE(d.at("series").size(), 3u);
+      if (!d.at("series")[0].contains("lo")) continue;  // not over seeds (topologies: exact rho per n)
+      EXPECT_EQ(d.at("log_x"), false);
+      for (const auto& s : d.at("series")) {
+        const auto n = s.at("x").size();
+        ASSERT_EQ(n, 4u);  // t = 0..T with T = 3
+        ASSERT_EQ(s.at("mean").size(), n);
+        ASSERT_EQ(s.at("lo").size(), n);
+        ASSERT_EQ(s.at("hi").size(), n);
+        for (std::size_t t = 0; t < n; ++t) {
+          EXPECT_EQ(s["x"][t].get<int>(), static_cast<int>(t));
+          if (s["mean"][t].is_null()) continue;  // a log axis: 0 is not drawn
+          if (log_y) {
+            EXPECT_GT(s["mean"][t].get<double>(), 0.0);
+          }
+          EXPECT_LE(s["lo"][t].get<double>(), s["mean"][t].get<double>());
+          EXPECT_LE(s["mean"][t].get<double>(), s["hi"][t].get<double>());
+        }
+        // Two seeds and stochastic estimators: the band is not degenerate after the first step.
+        EXPECT_LT(s["lo"][n - 1].get<double>(), s["hi"][n - 1].get<double>()) << s.at("name");
+      }
+    }
+  }
+}
+
+/// The object with `id` in an experiment's document.
+const json& object_with_id(const std::string& experiment, const std::string& id) {
+  for (const auto& d : all_results().at(experiment).document)
+    if (d.at("id") == id) return d;
+  throw std::out_of_range("no object " + id + " in " + experiment);
+}
+
+TEST(Experiments, TopologiesGiveTheClosedFormRhoOfEachFamily) {
+  // Max-degree weights W = I - L/(d_max + 1). Closed forms (Laplacian spectra):
+  //   ring (n >= 3): W = (I + A)/3, rho = 1/3 + (2/3) cos(2 pi / n) (n odd: also the negative end is smaller);
+  //   star (n >= 3): L has eigenvalues 0, 1 (n - 2 times), n and d_max = n - 1, so rho = 1 - 1/n;
+  //   the star on 2 nodes is K_2: W = J/2, rho = 0;
+  //   complete: W = J/n, rho = 0.
+  // Tolerance: the dense SVD's backward error on an n x n matrix of norm <= 1, 64 n eps.
+  const double pi = std::acos(-1.0);
+  const auto& fig = object_with_id("topologies", "rho_by_topology");
+  std::map<std::string, std::function<double(int)>> closed = {
+      {"ring", [&](int n) { return std::max(1.0 / 3 + 2.0 / 3 * std::cos(2 * pi / n), std::abs(1.0 / 3 + 2.0 / 3 * std::cos(pi * (n - (n % 2)) / n))); }},
+      {"star", [](int n) { return n == 2 ? 0.0 : 1.0 - 1.0 / n; }},
+      {"complete", [](int) { return 0.0; }}};
+  int checked = 0;
+  for (const auto& s : fig.at("series")) {
+    const std::string name = s.at("name");
+    if (!closed.count(name)) continue;
+    for (std::size_t k = 0; k < s.at("x").size(); ++k) {
+      const int n = s["x"][k].get<int>();
+      EXPECT_NEAR(s["mean"][k].get<double>(), closed[name](n), 64 * n * 2.2e-16) << name << " n=" << n;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 30);
+  // Negative control: the ring's values are not the star's (the comparison can fail).
+  const auto& ring = fig.at("series")[0];
+  ASSERT_EQ(ring.at("name"), "ring");
+  EXPECT_GT(std::abs(ring["mean"][3].get<double>() - closed["star"](ring["x"][3].get<int>())), 1e-3);
+  // 1 - rho^2 is the same spectrum: consistent with rho for every point.
+  const auto& gap = object_with_id("topologies", "gap_by_topology");
+  for (std::size_t f = 0; f < fig.at("series").size(); ++f)
+    for (std::size_t k = 0; k < fig["series"][f]["x"].size(); ++k) {
+      const double rho = fig["series"][f]["mean"][k].get<double>();
+      EXPECT_NEAR(gap["series"][f]["mean"][k].get<double>(), 1 - rho * rho, 1e-12);
+    }
+}
+
+TEST(Experiments, ConsensusErrorsFollowTheTopology) {
+  const auto& cons = object_with_id("consensus_tracking", "consensus_error");
+  const auto& track = object_with_id("consensus_tracking", "tracking_error");
+  for (const json* f : {&cons, &track}) {
+    ASSERT_EQ(f->at("series").size(), 3u);
+    EXPECT_TRUE(f->at("log_y").get<bool>());
+    const auto& ring = f->at("series")[0];
+    const auto& dense = f->at("series")[1];
+    EXPECT_EQ(ring.at("name").get<std::string>().rfind("ring", 0), 0u);
+    EXPECT_EQ(dense.at("name").get<std::string>().rfind("fully connected", 0), 0u);
+    // theta^0 is common: the consensus error at t = 0 is exactly 0 (not drawn).
+    if (f == &cons) {
+      EXPECT_TRUE(ring["mean"][0].is_null());
+    }
+    for (std::size_t t = 1; t < ring["x"].size(); ++t) {
+      // W = J/n makes every agent's iterate and tracker the average: what is left is rounding,
+      // relative size <= (n eps)^2 ~ 1e-30 of the ring's genuine disagreement; 1e-12 leaves
+      // room for growth of the iterates (a comparison of regimes, not a tolerance).
+      const double d = dense["mean"][t].is_null() ? 0.0 : dense["mean"][t].get<double>();
+      EXPECT_LT(d, 1e-12 * ring["mean"][t].get<double>()) << "t=" << t;
     }
   }
 }

@@ -2,6 +2,7 @@
 #include "mdnpg/verify/experiments.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <exception>
@@ -64,6 +65,10 @@ struct RunSpec {
 
 struct RunOutcome {
   std::vector<double> values;      ///< V(thetabar^t), t = 0..T (exact)
+  /// ||theta^t - 1 (x) thetabar^t||^2 and ||y^{t+1} - 1 (x) ybar^{t+1}||^2, t = 0..T: the
+  /// consensus and tracking errors of Lemmas `consensus` and `tracking` (0 for n = 1 and for
+  /// the baselines without a tracker).
+  std::vector<double> consensus, tracking;
   std::vector<double> theta_bar;   ///< final thetabar^{T+1} (mean over agents of theta^{T+1})
 };
 
@@ -121,7 +126,11 @@ RunOutcome execute(const RunSpec& r, std::uint64_t root_seed) {
     }
   }
   RunOutcome out;
-  for (const auto& rec : res.records) out.values.push_back(rec.value_at_mean);
+  for (const auto& rec : res.records) {
+    out.values.push_back(rec.value_at_mean);
+    out.consensus.push_back(rec.consensus_error);
+    out.tracking.push_back(rec.tracking_error);
+  }
   const Eigen::VectorXd tb = res.theta_final.rowwise().mean();
   out.theta_bar.assign(tb.data(), tb.data() + tb.size());
   return out;
@@ -144,21 +153,37 @@ Band band(const std::vector<double>& xs) {
   return b;
 }
 
-/// One series of a figure: mean +- 1 sample sd over seeds of V(thetabar^t), at most ~500 points
-/// (stride; t = T always included).
-json series(const std::string& name, const std::vector<const RunOutcome*>& runs) {
-  const int T = static_cast<int>(runs[0]->values.size()) - 1;
+/// How a series' band is formed over seeds.
+enum class BandKind {
+  Sd,       ///< mean -+ 1 sample standard deviation (linear axes)
+  MinMax    ///< the min-max envelope, with non-positive values as missing (log axes: a mean - sd
+            ///< below 0 cannot be drawn, and t = 0 of a consensus error is exactly 0)
+};
+
+/// One series of a figure: over seeds, the curve `curve` of every run (V(thetabar^t) by
+/// default), its mean and band, at most ~500 points (stride; t = T always included).
+json series(const std::string& name, const std::vector<const RunOutcome*>& runs,
+            std::vector<double> RunOutcome::*curve = &RunOutcome::values, BandKind kind = BandKind::Sd) {
+  const int T = static_cast<int>(((*runs[0]).*curve).size()) - 1;
   const int stride = std::max(1, (T + 499) / 500);
   json s = {{"name", name}, {"x", json::array()}, {"mean", json::array()}, {"lo", json::array()}, {"hi", json::array()}};
   for (int t = 0; t <= T; ++t) {
     if (t % stride != 0 && t != T) continue;
     std::vector<double> v;
-    for (const auto* r : runs) v.push_back(r->values[static_cast<std::size_t>(t)]);
+    for (const auto* r : runs) v.push_back((r->*curve)[static_cast<std::size_t>(t)]);
     const Band b = band(v);
     s["x"].push_back(t);
-    s["mean"].push_back(b.mean);
-    s["lo"].push_back(b.mean - b.sd);
-    s["hi"].push_back(b.mean + b.sd);
+    if (kind == BandKind::Sd) {
+      s["mean"].push_back(b.mean);
+      s["lo"].push_back(b.mean - b.sd);
+      s["hi"].push_back(b.mean + b.sd);
+    } else {
+      const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+      auto positive = [](double x) { return x > 0 ? json(x) : json(nullptr); };
+      s["mean"].push_back(positive(b.mean));
+      s["lo"].push_back(positive(*lo));
+      s["hi"].push_back(positive(*hi));
+    }
   }
   return s;
 }
@@ -184,7 +209,8 @@ const char* kBandNote = "y = exact V(thetabar^t) (tabular DP, no sampling), mean
 
 const std::vector<std::string>& experiment_names() {
   static const std::vector<std::string> names = {"multitask_ring", "multitask_dense", "multitask_bipartite", "multitask_beta",
-                                                 "single_agent",   "coop_nav",        "generalization"};
+                                                 "single_agent",   "coop_nav",        "generalization", "consensus_tracking",
+                                                 "topologies"};
   return names;
 }
 
@@ -241,6 +267,9 @@ struct ExperimentRunner::Impl {
   static constexpr double kEtaCoop = 0.003;  // probed {0.003, 0.01} on one seed (EXPERIMENTS.md)
   static constexpr double kBetaMulti = 0.2;  // captions of `fig: task` and `fig: navigation`
   static constexpr double kBetaSingle = 0.6; // caption of `fig: singleagent1` (GridWorld)
+  /// The paper's three released topologies (n = 5) of the multi-task experiments.
+  static constexpr std::array<std::pair<const char*, const char*>, 3> kPaperTopologies = {
+      {{"paper-ring", "ring"}, {"paper-dense", "fully connected"}, {"paper-bipartite", "bipartite"}}};
 
   static Eigen::SparseMatrix<double, Eigen::RowMajor> paper_w(const std::string& name, int n) {
     const auto topo = graph::make_topology(graph::TopologySpec{.name = name, .num_agents = n});
@@ -357,10 +386,13 @@ struct ExperimentRunner::Impl {
     return os.str();
   }
 
-  json figure(const std::string& id, const std::string& title, std::vector<json> ser, const std::string& notes) const {
+  /// A learning-curve figure (x = t); by default y = V(thetabar^t) on a linear axis with the
+  /// mean -+ sd band (kBandNote).
+  json figure(const std::string& id, const std::string& title, std::vector<json> ser, const std::string& notes,
+              const std::string& y_label = "exact V(thetabar^t)", bool log_y = false, const char* band_note = kBandNote) const {
     return {{"kind", "figure"}, {"id", id}, {"title", title}, {"x_label", "iteration t"},
-            {"y_label", "exact V(thetabar^t)"}, {"log_x", false}, {"log_y", false}, {"series", ser},
-            {"notes", common_notes() + kBandNote + " " + notes}};
+            {"y_label", y_label}, {"log_x", false}, {"log_y", log_y}, {"series", ser},
+            {"notes", common_notes() + band_note + " " + notes}};
   }
 
   static std::string final_summary(const std::string& id, const std::vector<std::pair<std::string, std::vector<const RunOutcome*>>>& curves) {
@@ -555,6 +587,129 @@ struct ExperimentRunner::Impl {
     r.summary = summary.str();
     return r;
   }
+  // The consensus error ||theta^t - 1 (x) thetabar^t||^2 (Lemma `errorX`) and the tracking
+  // error ||y^{t+1} - 1 (x) ybar^{t+1}||^2 (Lemma `lemma tracking`) of MDNPG against t, on the
+  // three topologies of the multi-task experiments (the same runs as multitask_*).
+  ExperimentResult consensus_tracking(const std::function<void(int, int)>& progress) {
+    const int T = settings.multitask_iterations;
+    std::vector<RunSpec> bases, all;
+    std::vector<std::string> names;
+    for (const auto& [key, label] : kPaperTopologies) {
+      const Setting* s = setting(std::string("multitask/") + key);
+      bases.push_back({s, Algorithm::Mdnpg, kEtaGridNpg, kBetaMulti, T, 0});
+      const double rho = graph::spectral_analysis(s->W).rho.value;
+      names.push_back(std::string(label) + " (rho = " + fmt(rho, 3) + ")");
+    }
+    for (const auto& b : bases)
+      for (auto& r : replicate(b)) all.push_back(r);
+    run_all(all, progress);
+    std::vector<json> cons, track;
+    std::ostringstream summary;
+    summary << "consensus_tracking: final mean errors (consensus, tracking):";
+    for (std::size_t k = 0; k < bases.size(); ++k) {
+      const auto runs = outcomes(bases[k]);
+      cons.push_back(series(names[k], runs, &RunOutcome::consensus, BandKind::MinMax));
+      track.push_back(series(names[k], runs, &RunOutcome::tracking, BandKind::MinMax));
+      std::vector<double> c, y;
+      for (const auto* r : runs) {
+        c.push_back(r->consensus.back());
+        y.push_back(r->tracking.back());
+      }
+      summary << " " << kPaperTopologies[k].second << " " << std::scientific << std::setprecision(2) << band(c).mean << ", "
+              << band(y).mean << std::defaultfloat << ";";
+    }
+    std::ostringstream notes;
+    notes << "MDNPG on the five-map multi-task GridWorld (n = 5, the released W of each topology), eta = " << kEtaGridNpg
+          << ", beta = " << kBetaMulti << ", T = " << T << ": the runs of multitask_ring / multitask_dense / multitask_bipartite. "
+          << "Both errors are exact functions of the iterates (no estimate). theta^0 is the same for every agent, so the consensus "
+          << "error at t = 0 is exactly 0 and is not drawn on the log axis. rho = ||W - 11^T/n||_2 (eq. `def rho`); the lemmas "
+          << "contract the errors by (1 + rho^2)/2 and (3 + rho^2)/4 per step, so a smaller rho gives lower curves; on the fully "
+          << "connected W = J/n (rho = 0) both errors are rounding only.";
+    const char* band_note = "y on a log axis, mean over seeds; band = min-max envelope over seeds (values <= 0 are not drawn).";
+    ExperimentResult r;
+    r.id = "consensus_tracking";
+    r.document = json::array(
+        {figure("consensus_error", "Consensus error ||theta^t - 1 (x) thetabar^t||^2 of MDNPG (Lemma errorX)", cons, notes.str(),
+                "||theta^t - 1 (x) thetabar^t||^2", true, band_note),
+         figure("tracking_error", "Tracking error ||y^(t+1) - 1 (x) ybar^(t+1)||^2 of MDNPG (Lemma lemma tracking)", track, notes.str(),
+                "||y^(t+1) - 1 (x) ybar^(t+1)||^2", true, band_note)});
+    r.summary = summary.str();
+    return r;
+  }
+
+  // rho and 1 - rho^2 per topology (eq. `def rho`; the paper's `fig: topology` draws the three
+  // graphs): exact linear algebra, no run. The families with the max-degree weights (the rule
+  // of the released matrices), n from 2 to 64 where the family has n nodes; the paper's three
+  // released matrices (n = 5) as a table with the powers of 1 - rho^2 the Theorem carries, and
+  // their W as heat maps.
+  ExperimentResult topologies() const {
+    const std::vector<std::string> families = {"ring", "path", "star", "grid", "hypercube", "bipartite", "complete"};
+    const std::vector<int> ns = {2, 3, 4, 5, 6, 8, 9, 12, 16, 25, 32, 36, 49, 64};
+    std::vector<json> rho_series, gap_series;
+    const auto scheme = graph::parse_weight_scheme("max-degree");
+    for (const auto& f : families) {
+      json a = {{"name", f}, {"x", json::array()}, {"mean", json::array()}};
+      json b = a;
+      for (int n : ns) {
+        if ((f == "grid" && std::lround(std::sqrt(n)) * std::lround(std::sqrt(n)) != n) || (f == "hypercube" && (n & (n - 1)) != 0) ||
+            (f == "ring" && n < 3) || (f == "grid" && n < 4))
+          continue;  // sizes the family does not have (graph::make_topology rejects them)
+        const auto topo = graph::make_topology(graph::TopologySpec{.name = f, .num_agents = n});
+        const auto sp = graph::spectral_analysis(graph::mixing_matrix(topo.graph, scheme));
+        a["x"].push_back(n);
+        a["mean"].push_back(sp.rho.value);
+        b["x"].push_back(n);
+        // 1 - rho^2 = 1 exactly for the complete graph (W = J/n); positive on a log axis.
+        b["mean"].push_back(sp.one_minus_rho_squared > 0 ? json(sp.one_minus_rho_squared) : json(nullptr));
+      }
+      rho_series.push_back(a);
+      gap_series.push_back(b);
+    }
+    const std::string fam_notes =
+        "W = I - L/(d_max + 1) (max-degree weights, the rule behind the paper's three released matrices; doubly stochastic for every "
+        "graph), rho = ||W - 11^T/n||_2 by a dense SVD (graph::spectral_analysis; exact up to rounding). grid: sqrt(n) x sqrt(n); "
+        "bipartite: the complete bipartite graph on ceil(n/2) + floor(n/2) nodes; star and grid n >= 3 / 4, hypercube n a power of 2. ";
+    json rows = json::array();
+    std::vector<json> heatmaps;
+    std::ostringstream summary;
+    summary << "topologies: rho of the paper's W (n = 5):";
+    for (const auto& [key, label] : kPaperTopologies) {
+      const auto W = paper_w(key, 5);
+      const auto sp = graph::spectral_analysis(W);
+      const double g = sp.one_minus_rho_squared;
+      rows.push_back({label, 5, sp.rho.value, g, std::pow(g, 3), std::pow(g, -9)});
+      summary << " " << label << " " << fmt(sp.rho.value, 4) << ";";
+      json m = json::array();
+      const Eigen::MatrixXd D(W);
+      for (int i = 0; i < D.rows(); ++i) {
+        json row = json::array();
+        for (int j = 0; j < D.cols(); ++j) row.push_back(D(i, j));
+        m.push_back(row);
+      }
+      heatmaps.push_back({{"kind", "heatmap"}, {"id", std::string("W_") + key}, {"title", "W of the released code: " + std::string(label) + " (n = 5)"},
+                          {"x_label", "agent j"}, {"y_label", "agent i"}, {"matrix", m},
+                          {"notes", "W_ij, the weight agent i gives agent j's iterate and tracker (Algorithm `alg: moentum pg`)."}});
+    }
+    ExperimentResult r;
+    r.id = "topologies";
+    json docs = json::array();
+    docs.push_back({{"kind", "figure"}, {"id", "rho_by_topology"}, {"title", "rho = ||W - 11^T/n|| per topology and n (max-degree weights)"},
+                    {"x_label", "number of agents n"}, {"y_label", "rho"}, {"log_x", true}, {"log_y", false}, {"series", rho_series},
+                    {"notes", fam_notes + "rho < 1 iff the graph is connected and W is primitive; rho -> 1 as the ring, path or star grows."}});
+    docs.push_back({{"kind", "figure"}, {"id", "gap_by_topology"}, {"title", "1 - rho^2 per topology and n (log-log)"},
+                    {"x_label", "number of agents n"}, {"y_label", "1 - rho^2"}, {"log_x", true}, {"log_y", true}, {"series", gap_series},
+                    {"notes", fam_notes + "The Theorem's step-size bound carries (1 - rho^2)^3 and the Corollary's threshold on T carries "
+                                          "(1 - rho^2)^-9, so a ring's 1 - rho^2 ~ 1/n^2 costs n^6 in eta_max and n^18 in T."}});
+    docs.push_back({{"kind", "table"}, {"id", "paper_topologies"}, {"title", "The paper's three topologies (released W, n = 5)"},
+                    {"columns", {"topology", "n", "rho", "1 - rho^2", "(1 - rho^2)^3 (in eta_max)", "(1 - rho^2)^-9 (in T_min)"}},
+                    {"rows", rows},
+                    {"notes", "rho by a dense SVD of the released W (graph::spectral_analysis); eta_max and T_min of Theorem `main result` "
+                              "and Corollary `corollary` (proofs_checks/README.md)."}});
+    for (auto& h : heatmaps) docs.push_back(h);
+    r.document = docs;
+    r.summary = summary.str();
+    return r;
+  }
 };
 
 ExperimentRunner::ExperimentRunner(ExperimentOptions options) : impl_(std::make_unique<Impl>()) {
@@ -573,6 +728,8 @@ ExperimentResult ExperimentRunner::run(const std::string& name, const std::funct
   if (name == "single_agent") return impl_->single(progress);
   if (name == "coop_nav") return impl_->coop(progress);
   if (name == "generalization") return impl_->table(progress);
+  if (name == "consensus_tracking") return impl_->consensus_tracking(progress);
+  if (name == "topologies") return impl_->topologies();
   throw InvalidInput("options", "--only", "", name, "a name of experiment_names()");
 }
 

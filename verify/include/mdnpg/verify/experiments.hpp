@@ -6,7 +6,10 @@
 //   multitask_beta      Figure `fig: task_beta`: MDNPG for several beta (ring);
 //   single_agent        Figure `fig: gridworld` (of `fig: singleagent1`): momentum NPG / PG, SRVR-NPG, PPO;
 //   coop_nav            Figure `fig: navigation_ring`: MDNPG, MDPGT, PG with entropy, product policy;
-//   generalization      Table `tab: task`: exact V_j of each learned policy on each grid j.
+//   generalization      Table `tab: task`: exact V_j of each learned policy on each grid j;
+//   consensus_tracking  the consensus and tracking errors (Lemmas `errorX`, `lemma tracking`) of the
+//       MDNPG runs of multitask_* against t (no figure in the paper);
+//   topologies          rho and 1 - rho^2 (eq. `def rho`) per graph family and n, the paper's three W.
 // Results are the pinned generic figure / table JSON documents that `mdnpg report` renders.
 #pragma once
 
