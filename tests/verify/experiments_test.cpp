@@ -205,13 +205,17 @@ TEST(Experiments, CurvesStartAtTheExactValueOfTheUniformPolicy) {
   std::vector<tabular::TabularMdp> coop;
   for (int i = 0; i < cm.num_agents(); ++i) coop.push_back(cm.agent(i));
   const double v_coop = mean_value_at_zero(coop, cm.parametrization());
+  const auto car = tabular::mountain_car({});
+  const double v_car = mean_value_at_zero({car}, tabular::SoftmaxParametrization::tabular(car.num_states(), 3));
   // GridWorld: H = 100, S A = 400 entries (deterministic moves), |r| <= 10.72; coop: H = 20.
   const double tol_grid = value_tolerance(100, 400, 10.72);
   const double tol_coop = value_tolerance(20, static_cast<std::size_t>(coop[0].num_states()) * 125 * 8, 1.0);
   const std::map<std::string, std::pair<double, double>> expected = {
       {"multitask_ring", {v_multi, tol_grid}}, {"multitask_dense", {v_multi, tol_grid}},
       {"multitask_bipartite", {v_multi, tol_grid}}, {"multitask_beta", {v_multi, tol_grid}},
-      {"single_agent", {v_single, tol_grid}}, {"coop_nav", {v_coop, tol_coop}}};
+      {"single_agent", {v_single, tol_grid}}, {"coop_nav", {v_coop, tol_coop}},
+      // MountainCar: H = 200, 145 states x 3 actions with at most 16 successors (4 x 4 lattice), |r| <= 1.
+      {"single_agent_mountaincar", {v_car, value_tolerance(200, static_cast<std::size_t>(car.num_states()) * 3 * 16, 1.0)}}};
   EXPECT_LT(v_multi, -1.0);  // the uniform policy loses value in every grid (obstacles, distance)
   for (const auto& [name, ev] : expected) {
     SCOPED_TRACE(name);

@@ -54,11 +54,14 @@ struct RunSpec {
   double momentum = 0.2;     ///< beta (MDNPG-loop algorithms)
   int iterations = 100;      ///< T
   int replicate = 0;         ///< seed index k
+  double baseline = 0;       ///< b of eq. `eq: grad2` (REINFORCE-based algorithms; PPO keeps its batch mean)
   /// Identity of the configuration without the replicate (the cache key and the seed source).
+  /// b enters only when non-zero, so runs without a baseline keep the streams they always had.
   std::string config_key() const {
     std::ostringstream os;
     os << std::setprecision(17) << setting->key << "/" << algorithm_label(algorithm) << "/eta=" << step_size
        << "/beta=" << momentum << "/T=" << iterations;
+    if (baseline != 0) os << "/b=" << baseline;
     return os.str();
   }
 };
@@ -94,6 +97,7 @@ RunOutcome execute(const RunSpec& r, std::uint64_t root_seed) {
   // The paper's experiments precondition with the one-trajectory sampled Fisher (§`section
   // experiments`, the sample version of `def fim`), damped by 0.1 as the released code.
   mo.sampled_fisher = true;
+  mo.baseline = r.baseline;
   switch (r.algorithm) {
     case Algorithm::Mdnpg:
     case Algorithm::MomentumNpg:
@@ -107,11 +111,12 @@ RunOutcome execute(const RunSpec& r, std::uint64_t root_seed) {
       break;
     case Algorithm::EntropyPg:
       res = core::run_entropy_regularized_pg(
-          m, comm, theta0, {.step_size = r.step_size, .entropy_weight = 0.01, .batch_size = 1, .iterations = r.iterations, .baseline = 0.0, .seed = seed});
+          m, comm, theta0, {.step_size = r.step_size, .entropy_weight = 0.01, .batch_size = 1, .iterations = r.iterations, .baseline = r.baseline, .seed = seed});
       break;
     case Algorithm::SrvrNpg: {
       core::SrvrNpgOptions so;
       so.step_size = r.step_size;
+      so.baseline = r.baseline;
       so.iterations = r.iterations;
       so.seed = seed;
       res = core::run_srvr_npg(m, theta0, so);
@@ -209,7 +214,7 @@ const char* kBandNote = "y = exact V(thetabar^t) (tabular DP, no sampling), mean
 
 const std::vector<std::string>& experiment_names() {
   static const std::vector<std::string> names = {"multitask_ring", "multitask_dense", "multitask_bipartite", "multitask_beta",
-                                                 "single_agent",   "coop_nav",        "generalization", "consensus_tracking",
+                                                 "single_agent",   "single_agent_mountaincar", "coop_nav",        "generalization", "consensus_tracking",
                                                  "topologies"};
   return names;
 }
@@ -267,6 +272,9 @@ struct ExperimentRunner::Impl {
   static constexpr double kEtaCoop = 0.003;  // probed {0.003, 0.01} on one seed (EXPERIMENTS.md)
   static constexpr double kBetaMulti = 0.2;  // captions of `fig: task` and `fig: navigation`
   static constexpr double kBetaSingle = 0.6; // caption of `fig: singleagent1` (GridWorld)
+  static constexpr double kBetaCar = 0.8;    // caption of `fig: singleagent1` (MountainCar)
+  // Probed eta in {1e-4, 3e-4, 1e-3, 3e-3} (two or three seeds, EXPERIMENTS.md); PPO keeps its 0.01.
+  static constexpr double kEtaCar = 0.003;
   /// The paper's three released topologies (n = 5) of the multi-task experiments.
   static constexpr std::array<std::pair<const char*, const char*>, 3> kPaperTopologies = {
       {{"paper-ring", "ring"}, {"paper-dense", "fully connected"}, {"paper-bipartite", "bipartite"}}};
@@ -299,6 +307,10 @@ struct ExperimentRunner::Impl {
       const auto mt = tabular::gridworld_multitask(tabular::RewardScale::Paper);
       s->models.mdps = {mt.task(i)};
       s->models.parametrization = mt.parametrization();
+      s->W = one_agent();
+    } else if (key == "mountaincar") {
+      s->models.mdps = {tabular::mountain_car({})};
+      s->models.parametrization = tabular::SoftmaxParametrization::tabular(s->models.mdps[0].num_states(), 3);
       s->W = one_agent();
     } else if (key == "single") {
       s->models.mdps = {tabular::gridworld(tabular::gridworld_paper_map(), tabular::RewardScale::Paper)};
@@ -467,14 +479,25 @@ struct ExperimentRunner::Impl {
     return r;
   }
 
-  // Figure `fig: gridworld` of `fig: singleagent1`.
-  ExperimentResult single(const std::function<void(int, int)>& progress) {
-    const Setting* s = setting("single");
+  // Figures `fig: gridworld` and `fig: mountaincar` of `fig: singleagent1`.
+  ExperimentResult single(bool mountaincar, const std::function<void(int, int)>& progress) {
+    const Setting* s = setting(mountaincar ? "mountaincar" : "single");
     const int T = settings.single_agent_iterations;
-    std::vector<RunSpec> bases = {{s, Algorithm::MomentumNpg, kEtaGrid, kBetaSingle, T, 0},
-                                  {s, Algorithm::MomentumPg, kEtaGrid, kBetaSingle, T, 0},
-                                  {s, Algorithm::SrvrNpg, kEtaGrid, kBetaSingle, T, 0},
-                                  {s, Algorithm::Ppo, 0.01, kBetaSingle, T, 0}};
+    const double beta = mountaincar ? kBetaCar : kBetaSingle;
+    const double eta = mountaincar ? kEtaCar : kEtaGrid;
+    const double eta_ppo = 0.01;
+    // MountainCar pays -1 per step, so every return is close to V(theta^0) ~ -85 and REINFORCE
+    // with b = 0 is almost pure noise (no method learns at any probed eta). The paper's runs use a
+    // learned critic; here the constant baseline of eq. `eq: grad2` is set to the exact value of
+    // the initial (uniform) policy, which keeps every estimator unbiased.
+    const double b0 = mountaincar ? tabular::value(s->models.mdps[0], tabular::SoftmaxPolicy<double>(
+                                                                         s->models.parametrization,
+                                                                         std::vector<double>(static_cast<std::size_t>(s->models.parametrization->num_params()), 0.0)))
+                                 : 0.0;
+    std::vector<RunSpec> bases = {{s, Algorithm::MomentumNpg, eta, beta, T, 0, b0},
+                                  {s, Algorithm::MomentumPg, eta, beta, T, 0, b0},
+                                  {s, Algorithm::SrvrNpg, eta, beta, T, 0, b0},
+                                  {s, Algorithm::Ppo, eta_ppo, beta, T, 0}};
     std::vector<RunSpec> all;
     for (const auto& b : bases)
       for (auto& r : replicate(b)) all.push_back(r);
@@ -486,14 +509,24 @@ struct ExperimentRunner::Impl {
       ser.push_back(series(curves.back().first, curves.back().second));
     }
     std::ostringstream notes;
-    notes << "Paper: Figure `fig: gridworld` (of `fig: singleagent1`). Single-agent 10x10 GridWorld (start uniform over free cells, paper rewards, "
-          << "gamma 0.99, H 100), n = 1. T = " << T << ". Momentum NPG / PG: MDNPG / MDPGT with n = 1, beta = " << kBetaSingle
-          << " (the caption's), eta = " << kEtaGrid << "; SRVR-NPG: eta = " << kEtaGrid
-          << ", m = 10, N = 10, B = 1, exact damped Fisher; PPO-clip: eta = 0.01, 10 epochs, 8 trajectories per iteration, eps = 0.2 "
-          << "(lib/BASELINES.md). Samples per iteration differ: momentum 1, SRVR about 1.9, PPO 8. MountainCar (`fig: mountaincar`) is not run.";
+    if (mountaincar)
+      notes << "Paper: Figure `fig: mountaincar` (of `fig: singleagent1`). MountainCar discretised exactly (tabular::mountain_car: Gym "
+            << "dynamics, 12 x 12 position x velocity bins + an absorbing goal, transitions = fractions of a 4 x 4 lattice per bin, "
+            << "reward -1 per step, gamma 0.99, H 200; the paper uses the continuous task with a Gaussian policy network), n = 1. ";
+    else
+      notes << "Paper: Figure `fig: gridworld` (of `fig: singleagent1`). Single-agent 10x10 GridWorld (start uniform over free cells, "
+            << "paper rewards, gamma 0.99, H 100), n = 1. ";
+    notes << "T = " << T << ". Momentum NPG / PG: MDNPG / MDPGT with n = 1, beta = " << beta << " (the caption's), eta = " << eta
+          << "; SRVR-NPG: eta = " << eta << ", m = 10, N = 10, B = 1, exact damped Fisher; PPO-clip: eta = " << eta_ppo
+          << ", 10 epochs, 8 trajectories per iteration, eps = 0.2 (lib/BASELINES.md). Samples per iteration differ: momentum 1, "
+          << "SRVR about 1.9, PPO 8.";
+    if (mountaincar)
+      notes << " Baseline b of eq. `eq: grad2` = V(theta^0) = " << fmt(b0) << " (exact) for momentum NPG / PG and SRVR-NPG (with b = 0 no "
+            << "method learns: the returns are all close to -85); PPO uses its batch-mean baseline.";
     ExperimentResult r;
-    r.id = "single_agent";
-    r.document = figure(r.id, "Single-agent GridWorld (exact value)", ser, notes.str());
+    r.id = mountaincar ? "single_agent_mountaincar" : "single_agent";
+    r.document = figure(r.id, mountaincar ? "Single-agent MountainCar, discretised (exact value)" : "Single-agent GridWorld (exact value)", ser,
+                        notes.str());
     r.summary = final_summary(r.id, curves);
     return r;
   }
@@ -725,7 +758,8 @@ ExperimentResult ExperimentRunner::run(const std::string& name, const std::funct
   if (name == "multitask_dense") return impl_->multitask(name, "paper-dense", "fig: task_fc", progress);
   if (name == "multitask_bipartite") return impl_->multitask(name, "paper-bipartite", "fig: task_bi", progress);
   if (name == "multitask_beta") return impl_->beta(progress);
-  if (name == "single_agent") return impl_->single(progress);
+  if (name == "single_agent") return impl_->single(false, progress);
+  if (name == "single_agent_mountaincar") return impl_->single(true, progress);
   if (name == "coop_nav") return impl_->coop(progress);
   if (name == "generalization") return impl_->table(progress);
   if (name == "consensus_tracking") return impl_->consensus_tracking(progress);

@@ -5,6 +5,7 @@
 //       `fig: task_bi`: MDNPG, MDPGT, decentralized PG with entropy on the five-map GridWorld;
 //   multitask_beta      Figure `fig: task_beta`: MDNPG for several beta (ring);
 //   single_agent        Figure `fig: gridworld` (of `fig: singleagent1`): momentum NPG / PG, SRVR-NPG, PPO;
+//   single_agent_mountaincar  Figure `fig: mountaincar`: the same four on the discretised MountainCar;
 //   coop_nav            Figure `fig: navigation_ring`: MDNPG, MDPGT, PG with entropy, product policy;
 //   generalization      Table `tab: task`: exact V_j of each learned policy on each grid j;
 //   consensus_tracking  the consensus and tracking errors (Lemmas `errorX`, `lemma tracking`) of the
