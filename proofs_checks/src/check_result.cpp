@@ -25,6 +25,7 @@ const char* to_string(Verdict v) {
     case Verdict::Vacuous: return "vacuous";
     case Verdict::Fails: return "fails";
     case Verdict::NotApplicable: return "not applicable";
+    case Verdict::Inconclusive: return "inconclusive";
   }
   return "?";
 }
@@ -118,6 +119,7 @@ CheckResult check_mean_le(std::string label, std::string equation, const std::ve
   r.tolerance = 4.0 * static_cast<double>(R) * std::numeric_limits<double>::epsilon() * std::max(std::abs(ml), std::abs(mr));
   if (!std::isfinite(r.ci_low) || !std::isfinite(r.ci_high)) r.verdict = Verdict::Fails;  // NaN / inf in a sample
   else if (r.ci_high < -r.tolerance) r.verdict = Verdict::Fails;  // the whole interval below 0
+  else if (r.ci_low < -r.tolerance) r.verdict = Verdict::Inconclusive;  // 0 and violations both inside it
   else if (ml > 0 && mr >= 1e3 * ml) r.verdict = Verdict::Vacuous;
   else if (r.ratio >= 1.0 - 1e-6) r.verdict = Verdict::Tight;
   else r.verdict = Verdict::Holds;

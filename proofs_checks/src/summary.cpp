@@ -11,16 +11,20 @@ CheckSummary summarize(const std::vector<CheckResult>& results) {
   s.equation = results[0].equation;
   s.kind = results[0].kind;
   s.worst_ratio = -INFINITY;
+  bool inconclusive = false;
   for (const auto& r : results) {
     ++s.evaluated;
     if (r.verdict == Verdict::Fails) ++s.violations;
+    if (r.verdict == Verdict::Inconclusive) inconclusive = true;
     const double score = r.kind == CheckKind::Identity ? (r.tolerance > 0 ? std::abs(r.lhs - r.rhs) / r.tolerance : 0) : r.ratio;
     if (score > s.worst_ratio || std::isnan(score)) {
       s.worst_ratio = score;
       s.worst = r;
     }
   }
-  s.verdict = s.violations > 0 ? Verdict::Fails : s.worst.verdict;
+  // A failure anywhere fails the statement; otherwise one undecided [MC] comparison leaves the
+  // statement undecided, whatever the worst ratio's case says.
+  s.verdict = s.violations > 0 ? Verdict::Fails : inconclusive ? Verdict::Inconclusive : s.worst.verdict;
   return s;
 }
 

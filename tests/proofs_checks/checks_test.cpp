@@ -122,10 +122,13 @@ TEST(CheckResultTest, MonteCarloComparisonUsesThePairedStudentInterval) {
   EXPECT_NEAR(r.slack, 2.0, 1e-15);
   EXPECT_NEAR(r.ci_high - r.slack, t / std::sqrt(3.0), 1e-13);
   EXPECT_NEAR(r.slack - r.ci_low, t / std::sqrt(3.0), 1e-13);
-  EXPECT_NE(r.verdict, Verdict::Fails);  // the interval contains values above 0
-  // Negative control: the whole interval below 0 fails; an interval straddling 0 does not.
+  // 2 - 4.30/sqrt(3) = -0.48 < 0 < 4.48: three samples cannot confirm the inequality.
+  EXPECT_EQ(r.verdict, Verdict::Inconclusive);
+  // Negative controls: the whole interval below 0 fails; one straddling 0 is inconclusive (also
+  // when the means violate it); one entirely above 0 holds.
   EXPECT_EQ(check_mean_le("m", "", {2, 2.1, 2.2}, {1, 1, 1}, "").verdict, Verdict::Fails);
-  EXPECT_NE(check_mean_le("m", "", {0.5, 1.5, 1.0}, {1, 1, 1}, "").verdict, Verdict::Fails);
+  EXPECT_EQ(check_mean_le("m", "", {0.5, 1.5, 1.1}, {1, 1, 1}, "").verdict, Verdict::Inconclusive);
+  EXPECT_EQ(check_mean_le("m", "", {0, 0, 0}, {1.9, 2, 2.1}, "").verdict, Verdict::Holds);
   EXPECT_EQ(check_mean_le("m", "", {NAN, 0}, {1, 1}, "").verdict, Verdict::Fails);
   EXPECT_EQ(check_mean_le("m", "", {0}, {1}, "").verdict, Verdict::NotApplicable);  // R < 2
 }

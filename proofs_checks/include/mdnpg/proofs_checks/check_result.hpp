@@ -14,8 +14,10 @@ namespace mdnpg::proofs_checks {
 enum class CheckKind { Identity, PathwiseInequality, ConditionalInequality, MonteCarloInequality, Arithmetic };
 /// Holds: within tolerance with room; Tight: holds with ratio >= 1 - 1e-6 (inequalities);
 /// Vacuous: holds but the bound is >= 1e3 times the quantity; Fails: violated beyond tolerance;
-/// NotApplicable: a hypothesis of the statement is false for this instance.
-enum class Verdict { Holds, Tight, Vacuous, Fails, NotApplicable };
+/// NotApplicable: a hypothesis of the statement is false for this instance; Inconclusive ([MC]
+/// only): the 95% interval of E[rhs - lhs] contains both 0 and negative values, so the samples
+/// neither confirm nor refute the statement (more runs are needed).
+enum class Verdict { Holds, Tight, Vacuous, Fails, NotApplicable, Inconclusive };
 
 const char* to_string(CheckKind k);
 const char* to_string(Verdict v);
@@ -52,8 +54,10 @@ CheckResult check_le(std::string label, std::string equation, double lhs, double
 /// [MC] E[lhs] <= E[rhs] from R paired samples (lhs_k, rhs_k), k = 1..R, of independent runs
 /// (CHECKLIST §0.5): the paired differences rhs_k - lhs_k have mean m and a 95% Student-t
 /// confidence interval [m - t s/sqrt(R), m + t s/sqrt(R)] (Boost.Math students_t, R - 1 degrees of
-/// freedom). Fails only when the whole interval lies below 0. lhs, rhs are the sample means;
-/// ratio = mean lhs / mean rhs; Vacuous when mean rhs >= 1e3 mean lhs. Needs R >= 2.
+/// freedom). Fails when the whole interval lies below 0, Inconclusive when it reaches below 0
+/// but not entirely (a violation is as plausible as the statement); otherwise holds, with
+/// Vacuous when mean rhs >= 1e3 mean lhs and Tight when mean lhs / mean rhs >= 1 - 1e-6. lhs,
+/// rhs are the sample means; ratio = mean lhs / mean rhs. Needs R >= 2.
 CheckResult check_mean_le(std::string label, std::string equation, const std::vector<double>& lhs,
                           const std::vector<double>& rhs, std::string witness);
 
