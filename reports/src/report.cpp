@@ -621,17 +621,47 @@ void load_generic_folder(const fs::path& base, const std::string& sub, const std
   for (const auto& e : fs::directory_iterator(folder))
     if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
   std::sort(files.begin(), files.end());
+  // An index document ({"kind": "index", "files": [...]}, FORMAT.md) orders the files it names
+  // first, in its order (names not present are skipped: a partial run); the rest follow by name.
+  std::vector<json> docs(files.size());
+  std::vector<std::string> file_names(files.size());
+  std::vector<std::string> order;
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    file_names[k] = sub.empty() ? files[k].filename().string() : sub + "/" + files[k].filename().string();
+    docs[k] = parse_file(files[k], file_names[k]);
+    if (!docs[k].is_object() || !docs[k].contains("kind") || docs[k].at("kind") != "index") continue;
+    const Reader r{file_names[k]};
+    const auto& list = r.at(docs[k], "", "files");
+    if (!list.is_array()) r.fail("/files", list, "an array of file names");
+    for (std::size_t q = 0; q < list.size(); ++q) {
+      const std::string f = list[q].is_string() ? list[q].get<std::string>() : "";
+      if (f.empty() || f.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.-") != std::string::npos ||
+          f.size() < 6 || f.compare(f.size() - 5, 5, ".json") != 0)
+        r.fail("/files/" + std::to_string(q), list[q], "a file name [A-Za-z0-9_.-]+.json in the same folder");
+      order.push_back(f);
+    }
+  }
+  std::vector<std::size_t> sequence;
+  for (const auto& f : order)
+    for (std::size_t k = 0; k < files.size(); ++k)
+      if (files[k].filename().string() == f && std::find(sequence.begin(), sequence.end(), k) == sequence.end()) sequence.push_back(k);
+  for (std::size_t k = 0; k < files.size(); ++k)
+    if (std::find(sequence.begin(), sequence.end(), k) == sequence.end()) sequence.push_back(k);
   bool headed = false;
   std::set<std::string> names;
-  for (const auto& p : files) {
-    const std::string name = sub.empty() ? p.filename().string() : sub + "/" + p.filename().string();
-    const json j = parse_file(p, name);
+  for (const std::size_t k : sequence) {
+    const std::string& name = file_names[k];
+    const json& j = docs[k];
+    if (j.is_object() && j.contains("kind") && j.at("kind") == "index") {
+      d.inputs.push_back(name);
+      continue;
+    }
     // Folders of other producers (the demos) also hold raw data files without a "kind": skipped there.
     if (skip_untyped && !(j.is_array() || (j.is_object() && j.contains("kind")))) continue;
     if (!headed && !heading_text.empty()) d.blocks.push_back(heading(heading_text));
     headed = true;
     if (j.is_array()) {
-      for (std::size_t k = 0; k < j.size(); ++k) experiment_block(j[k], name, "/" + std::to_string(k), names, d.blocks);
+      for (std::size_t q = 0; q < j.size(); ++q) experiment_block(j[q], name, "/" + std::to_string(q), names, d.blocks);
     } else {
       experiment_block(j, name, "", names, d.blocks);
     }

@@ -195,6 +195,39 @@ TEST(Report, InvalidInputsAreRejectedBeforeWriting) {
   fs::remove_all(bad);
 }
 
+TEST(Report, AnIndexFileOrdersTheExperimentFiles) {
+  const auto in = fresh_dir("ordered");
+  auto figure = [](const std::string& id) {
+    return json{{"kind", "figure"}, {"id", id}, {"title", "title of " + id}, {"series", {{{"name", "s"}, {"x", {0, 1}}, {"mean", {1, 2}}}}}};
+  };
+  put(in / "experiments" / "a.json", figure("a"));
+  put(in / "experiments" / "b.json", figure("b"));
+  put(in / "experiments" / "c.json", figure("c"));
+  // b first, then a; "missing.json" has no file (a partial run) and c is not listed: it follows.
+  put(in / "experiments" / "index.json", {{"kind", "index"}, {"files", {"b.json", "missing.json", "a.json"}}});
+  const auto d = load_report(in.string());
+  std::vector<std::string> titles;
+  for (const auto& b : d.blocks)
+    if (b.kind == Block::Kind::Figure) titles.push_back(b.figure.title);
+  EXPECT_EQ(titles, (std::vector<std::string>{"title of b", "title of a", "title of c"}));
+  // Negative control: without the index, name order.
+  fs::remove(in / "experiments" / "index.json");
+  titles.clear();
+  for (const auto& b : load_report(in.string()).blocks)
+    if (b.kind == Block::Kind::Figure) titles.push_back(b.figure.title);
+  EXPECT_EQ(titles, (std::vector<std::string>{"title of a", "title of b", "title of c"}));
+  // An index naming a path outside the folder is rejected, naming the file and the entry.
+  put(in / "experiments" / "index.json", {{"kind", "index"}, {"files", {"../rate.json"}}});
+  try {
+    (void)load_report(in.string());
+    ADD_FAILURE() << "accepted an index entry with a path";
+  } catch (const ReportInputError& e) {
+    EXPECT_EQ(e.file(), "experiments/index.json");
+    EXPECT_EQ(e.field(), "/files/0");
+  }
+  fs::remove_all(in);
+}
+
 TEST(Report, Base64) {
   EXPECT_EQ(base64(""), "");
   EXPECT_EQ(base64("f"), "Zg==");

@@ -44,6 +44,10 @@ Command make_experiments_command() {
     std::filesystem::create_directories(folder, ec);
     if (ec || !std::filesystem::is_directory(folder))
       throw InvalidInput("options", "--out", "", printable(dir), "a folder that can be created and written");
+    // The report shows the experiments in this order (the paper's), whichever of them ran.
+    nlohmann::json index = {{"kind", "index"}, {"files", nlohmann::json::array()}};
+    for (const auto& n : verify::experiment_names()) index["files"].push_back(n + ".json");
+    write_file_atomically((folder / "index.json").string(), index.dump(1) + "\n");
     const bool tty = ::isatty(2) != 0;
     std::vector<std::string> names = o.only.empty() ? verify::experiment_names() : std::vector<std::string>{o.only};
     for (const auto& name : names) {
