@@ -31,7 +31,9 @@ std::vector<CheckResult> check_theorem_invoked_conditions(const TheoremConstants
   exists.lhs = 0;
   exists.rhs = k.eta_max;
   exists.slack = k.eta_max;
-  exists.ratio = 0;
+  // lhs / rhs = 0 / eta_max: 0 when an eta exists, +inf when eta_max = 0 (a failed condition
+  // reads ratio > 1 like every other failure, not 0).
+  exists.ratio = k.eta_max > 0 ? 0.0 : INFINITY;
   exists.verdict = k.eta_max > 0 ? Verdict::Holds : Verdict::Fails;
   exists.witness = w + " (eta_max = " + format_value(k.eta_max) + ")";
   out.push_back(exists);
