@@ -583,18 +583,82 @@ void load_generic_folder(const fs::path& base, const std::string& sub, const std
 void validate_blocks(const std::string& in_dir, const ReportData& d);
 }  // namespace
 
+namespace {
+/// The report's first section: the findings at a glance, from the files already validated by
+/// rate_blocks / check_blocks (so field access cannot fail here): the rate slopes in nT with
+/// their verdicts, the claims of the paper that fail (linked to their witnesses) and by how much
+/// the vacuous ones are vacuous.
+std::vector<Block> overview_blocks(const json* rate, const json* check) {
+  std::vector<Block> out;
+  out.push_back(heading("Summary"));
+  if (rate != nullptr) {
+    Block tb;
+    tb.kind = Block::Kind::Table;
+    tb.table.id = "overview_rate";
+    tb.table.title = "Rate study: the slope of E||grad V(theta_out)||^2 in nT (claimed: -2/3 or steeper)";
+    tb.table.columns = {"algorithm", "topology", "slope", "95% CI", "verdict"};
+    for (const auto& f : rate->at("fits")) {
+      if (f.at("kind") != "nT") continue;
+      auto num = [&](const char* k) { return f.at(k).is_number() ? f.at(k).get<double>() : kNaN; };
+      tb.table.rows.push_back({f.at("algorithm").get<std::string>(), f.at("topology").get<std::string>(), fmt(num("slope")),
+                               "[" + fmt(num("ci_low")) + ", " + fmt(num("ci_high")) + "]", f.at("verdict").get<std::string>()});
+    }
+    if (!tb.table.rows.empty()) out.push_back(tb);
+  }
+  if (check != nullptr) {
+    const auto& st = check->at("statements");
+    Block fails, vacuous;
+    fails.kind = vacuous.kind = Block::Kind::Table;
+    fails.table.id = "overview_fails";
+    fails.table.title = "Claims of the paper that fail on exact models (each with its numeric witness)";
+    fails.table.columns = {"label", "kind", "worst ratio lhs/rhs", "witness", "reference"};
+    fails.table.link_column = 3;
+    vacuous.table.id = "overview_vacuous";
+    vacuous.table.title = "Claims that hold but are vacuous: the bound exceeds the quantity by at least this factor";
+    vacuous.table.columns = {"label", "bound / quantity (at least)", "witness", "reference"};
+    vacuous.table.link_column = 2;
+    for (std::size_t k = 0; k < st.size(); ++k) {
+      const auto& s = st[k];
+      const std::string role = s.contains("role") && s.at("role").is_string() ? s.at("role").get<std::string>() : "claim";
+      if (role != "claim") continue;
+      auto text = [&](const char* key) { return s.contains(key) && s.at(key).is_string() ? s.at(key).get<std::string>() : std::string(); };
+      const double ratio = s.contains("worst_ratio") && s.at("worst_ratio").is_number() ? s.at("worst_ratio").get<double>() : kNaN;
+      const std::string anchor = "witness-" + std::to_string(k + 1);  // check_blocks' anchors
+      const std::string verdict = text("verdict");
+      if (verdict == "fails") {
+        fails.table.rows.push_back({text("label"), text("kind"), fmt(ratio), "witness", text("reference")});
+        fails.table.link_targets.push_back(anchor);
+      } else if (verdict == "vacuous") {
+        vacuous.table.rows.push_back({text("label"), ratio > 0 ? fmt(1.0 / ratio, 3) : "n/a", "witness", text("reference")});
+        vacuous.table.link_targets.push_back(anchor);
+      }
+    }
+    if (!fails.table.rows.empty()) out.push_back(fails);
+    if (!vacuous.table.rows.empty()) out.push_back(vacuous);
+  }
+  return out;
+}
+}  // namespace
+
 ReportData load_report(const std::string& in_dir) {
   ReportData d;
   d.in_dir = in_dir;
   if (!fs::is_directory(in_dir)) throw ReportInputError(in_dir, "--in", in_dir, "an existing folder");
   const fs::path dir(in_dir);
+  json rate, check;
   if (fs::exists(dir / "rate.json")) {
-    rate_blocks(parse_file(dir / "rate.json", "rate.json"), "rate.json", d.blocks);
+    rate = parse_file(dir / "rate.json", "rate.json");
+    rate_blocks(rate, "rate.json", d.blocks);
     d.inputs.push_back("rate.json");
   }
   if (fs::exists(dir / "check.json")) {
-    check_blocks(parse_file(dir / "check.json", "check.json"), "check.json", d.blocks);
+    check = parse_file(dir / "check.json", "check.json");
+    check_blocks(check, "check.json", d.blocks);
     d.inputs.push_back("check.json");
+  }
+  if (!rate.is_null() || !check.is_null()) {
+    auto ov = overview_blocks(rate.is_null() ? nullptr : &rate, check.is_null() ? nullptr : &check);
+    d.blocks.insert(d.blocks.begin(), ov.begin(), ov.end());
   }
   if (fs::is_directory(dir / "experiments")) load_generic_folder(dir, "experiments", "Experiments", false, d);
   if (d.inputs.empty())

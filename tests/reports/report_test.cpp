@@ -228,6 +228,38 @@ TEST(Report, AnIndexFileOrdersTheExperimentFiles) {
   fs::remove_all(in);
 }
 
+TEST(Report, TheSummaryListsFailingAndVacuousClaimsWithLinks) {
+  const auto in = fresh_dir("summary");
+  put(in / "check.json",
+      {{"statements",
+        {{{"label", "a claim that fails"}, {"role", "claim"}, {"verdict", "fails"}, {"worst_ratio", 3.0}, {"kind", "identity"}},
+         {{"label", "a vacuous claim"}, {"role", "claim"}, {"verdict", "vacuous"}, {"worst_ratio", 1e-4}},
+         {{"label", "a failed condition"}, {"role", "condition"}, {"verdict", "fails"}, {"worst_ratio", 2.0}},
+         {{"label", "a claim that holds"}, {"role", "claim"}, {"verdict", "holds"}, {"worst_ratio", 0.5}}}}});
+  const auto d = load_report(in.string());
+  ASSERT_GE(d.blocks.size(), 3u);
+  EXPECT_EQ(d.blocks[0].kind, Block::Kind::Heading);
+  EXPECT_EQ(d.blocks[0].text, "Summary");
+  const Table* fails = nullptr;
+  const Table* vacuous = nullptr;
+  for (const auto& b : d.blocks) {
+    if (b.kind != Block::Kind::Table) continue;
+    if (b.table.id == "overview_fails") fails = &b.table;
+    if (b.table.id == "overview_vacuous") vacuous = &b.table;
+  }
+  ASSERT_NE(fails, nullptr);
+  ASSERT_NE(vacuous, nullptr);
+  // Only claims: the failed condition (a run outside a result) and the claim that holds are not listed.
+  ASSERT_EQ(fails->rows.size(), 1u);
+  EXPECT_EQ(fails->rows[0][0], "a claim that fails");
+  EXPECT_EQ(fails->link_targets, std::vector<std::string>{"witness-1"});
+  ASSERT_EQ(vacuous->rows.size(), 1u);
+  EXPECT_EQ(vacuous->rows[0][0], "a vacuous claim");
+  EXPECT_EQ(vacuous->rows[0][1], "1e+04");  // 1 / worst ratio
+  EXPECT_EQ(vacuous->link_targets, std::vector<std::string>{"witness-2"});
+  fs::remove_all(in);
+}
+
 TEST(Report, Base64) {
   EXPECT_EQ(base64(""), "");
   EXPECT_EQ(base64("f"), "Zg==");
