@@ -186,8 +186,14 @@ void demo_consensus(Ctx& c) {
       X = W * X;
     }
     const double mean_drift = (X.colwise().mean() - X0.colwise().mean()).cwiseAbs().maxCoeff();
+    // Rounding of T products W X: each adds at most n u max|X| per entry (max|X^t| <= max|X^0|
+    // for a nonnegative doubly stochastic W), so the computed error may exceed rho^T e0 by
+    // (T + 1) n u sqrt(n d) max|X^0| (what the demo's test allows).
+    const double rounding = (T + 1) * n * std::numeric_limits<double>::epsilon() * std::sqrt(static_cast<double>(n) * d) *
+                            X0.cwiseAbs().maxCoeff();
     c.say("  " + name + ": rho = " + num(rho) + ", error " + num(e0) + " -> " + num(err.mean.back()) + " after T = " +
-          std::to_string(T) + " steps (bound " + num(bnd.mean.back()) + "); the average moved by " + num(mean_drift, 2) + ".");
+          std::to_string(T) + " steps (bound " + num(bnd.mean.back()) + " + rounding " + num(rounding, 2) + "); the average moved by " +
+          num(mean_drift, 2) + ".");
     c.value("rho[" + name + "]", rho);
     c.value("max_abs_theta0[" + name + "]", X0.cwiseAbs().maxCoeff());
     c.value("error_0[" + name + "]", e0);
@@ -658,8 +664,11 @@ void demo_theory_vs_practice(Ctx& c) {
   c.say("  eta_max = " + num(glob.eta_max, 3) + " / " + num(path.eta_max, 3) + " against the practical eta = " + num(mo.step_size) +
         " (ratio eta/eta_max, path-local: " + num(mo.step_size / path.eta_max, 3) + ")");
   c.say("  Corollary T_min = " + num(glob.corollary_T_min, 3) + " iterations before the Corollary applies");
-  c.say("  bound on (1/(T+1)) sum_t E||grad V||^2: " + num(b_glob, 3) + " / " + num(b_path, 3) + "; this run shows " + num(observed, 3) +
-        " (path-local bound / observed = " + num(b_path / observed, 3) + ")");
+  // The 8-term expression evaluated at this run's eta, beta: a bound only inside the Theorem's
+  // conditions, which no eta meets in the global form when eta_max = 0 (said on the line).
+  c.say("  bound on (1/(T+1)) sum_t E||grad V||^2: " + num(b_glob, 3) +
+        (glob.eta_max > 0 ? "" : " (the expression only: no eta meets the global conditions, so it bounds nothing)") + " / " +
+        num(b_path, 3) + "; this run shows " + num(observed, 3) + " (path-local bound / observed = " + num(b_path / observed, 3) + ")");
   c.say("What to look at: in the global form sup Var(omega) is unbounded for softmax policies, so Phi^2 = " + num(glob.Phi2) +
         " and eta_max = " + num(glob.eta_max, 3) + (glob.eta_max > 0 ? "" : ": no step size meets the global conditions") + ".");
   c.say("With the run's own values the admissible eta is " + num(mo.step_size / path.eta_max, 3) + " times smaller than the eta used,");
