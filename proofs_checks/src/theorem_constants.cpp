@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "mdnpg/proofs_checks/theorem_checks.hpp"
+#include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/exact.hpp"
 
 namespace mdnpg::proofs_checks {
@@ -38,9 +39,11 @@ double TheoremConstants::bound(double eta, double beta, double B, double T) cons
 
 double delta_upper_bound(const RunInstance& r) { return delta_bracket(r).delta_upper; }
 
-TheoremConstants theorem_constants(const PaperConstants& c, const RunInstance& r, double delta_upper, bool global) {
+namespace {
+/// Everything of TheoremConstants that follows from the paper's constants, W_omega and nubar^2
+/// (not Delta, ||gradtilde V(theta^0)||^2, form): the one place these formulas are written.
+TheoremConstants conditions_from(const PaperConstants& c, double W_omega, double nubar2) {
   TheoremConstants k;
-  k.form = global ? "global" : "path-local";
   k.rho = c.rho;
   k.mu_F = c.mu_F;
   k.G = c.G;
@@ -50,16 +53,8 @@ TheoremConstants theorem_constants(const PaperConstants& c, const RunInstance& r
   k.C_g = c.C_g;
   k.kappa_F = c.kappa_F;
   k.n = c.n;
-  k.delta = delta_upper;
-  if (global) {
-    // sup_theta,theta~ Var(omega) = +inf for softmax (Assumption `assumption 5` cannot hold with
-    // a finite W; see the assumption checks): C_omega, Phi follow as +inf.
-    k.W_omega = std::numeric_limits<double>::infinity();
-    k.nubar2 = c.nubar2_Cg;
-  } else {
-    k.W_omega = c.W_omega_path;
-    k.nubar2 = c.nubar2_path;
-  }
+  k.W_omega = W_omega;
+  k.nubar2 = nubar2;
   k.C_omega2 = c.H * (2.0 * c.H * c.G + c.M) * (k.W_omega + 1);
   k.Phi2 = c.L_g * c.L_g + c.C_g * c.C_g * k.C_omega2;
   const double g = 1 - c.rho * c.rho;
@@ -67,8 +62,27 @@ TheoremConstants theorem_constants(const PaperConstants& c, const RunInstance& r
   k.corollary_T_min = std::pow(1632000.0, 1.5) * c.n * c.n / std::pow(g, 9);
   k.eta_max_ascent = c.mu_F / (8 * c.L);
   k.eta_max_tracking = c.mu_F * g / (24 * std::sqrt(2.0) * std::sqrt(k.Phi2));
+  return k;
+}
+}  // namespace
+
+TheoremConstants theorem_constants(const PaperConstants& c, const RunInstance& r, double delta_upper, bool global) {
+  // global: sup_theta,theta~ Var(omega) = +inf for softmax (Assumption `assumption 5` cannot hold
+  // with a finite W; see the assumption checks): C_omega, Phi follow as +inf.
+  TheoremConstants k = global ? conditions_from(c, std::numeric_limits<double>::infinity(), c.nubar2_Cg)
+                              : conditions_from(c, c.W_omega_path, c.nubar2_path);
+  k.form = global ? "global" : "path-local";
+  k.delta = delta_upper;
   // ||gradtilde V(theta^0)||^2: the stacked local gradients at the common theta^0.
   k.grad0_norm2 = r.states.empty() ? 0.0 : r.states.front().exact.grad_local.squaredNorm();
+  return k;
+}
+
+TheoremConstants theorem_constants_given_W_omega(const PaperConstants& c, double W_omega) {
+  TheoremConstants k = conditions_from(c, W_omega, c.nubar2_Cg);
+  k.form = "global, W_omega = " + format_value(W_omega);
+  k.delta = std::numeric_limits<double>::quiet_NaN();        // not computed (needs the run's theta^0 and a DP)
+  k.grad0_norm2 = std::numeric_limits<double>::quiet_NaN();  // not computed
   return k;
 }
 

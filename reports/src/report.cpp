@@ -297,7 +297,9 @@ void rate_blocks(const json& j, const std::string& file, std::vector<Block>& blo
     Block b;
     b.kind = Block::Kind::Figure;
     b.figure = fig;
-    b.text = "Rate plot, topology " + t + ": the measured quantity against nT (log-log); slopes <= -2/3 are consistent with the claim.";
+    b.text = "Rate plot, topology " + t + ": the measured quantity against nT (log-log); a slope whose CI reaches -2/3 and stays below 0 is "
+             "consistent with the claim, one whose CI contains both -2/3 and 0 is inconclusive (claimed decay and no "
+             "decay both fit the data).";
     blocks.push_back(b);
     // The speedup plot: measured vs n at the largest T.
     Figure sp;
@@ -381,7 +383,9 @@ void rate_blocks(const json& j, const std::string& file, std::vector<Block>& blo
   Block tb;
   tb.kind = Block::Kind::Table;
   tb.table.id = "rate_fits";
-  tb.table.title = "Log-log slopes (95% Student-t CI over seeds) against the claimed -2/3 (a bound)";
+  tb.table.title = "Log-log slopes (95% Student-t CI over seeds) against the claimed -2/3 (a bound). Verdicts: consistent "
+                   "(CI reaches -2/3, stays below 0), inconclusive (CI contains -2/3 and 0), slower than claimed (CI above "
+                   "-2/3), undetermined (fewer than 2 seeds)";
   tb.table.columns = {"algorithm", "topology", "slope in", "slope", "95% CI", "seeds", "verdict"};
   for (const auto& f : fits)
     tb.table.rows.push_back({f.algorithm, f.topology,

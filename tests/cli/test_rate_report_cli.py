@@ -28,7 +28,7 @@ check("rate.json and rate.csv written", all(os.path.exists(os.path.join(study, f
 fit_lines = [l for l in out.splitlines() if " slope in " in l]
 rate = json.loads(read(os.path.join(study, "rate.json")))
 check("one printed line per fit", len(fit_lines) == len(rate["fits"]) > 0, out[:500])
-check("every fit has a verdict", all(f["verdict"] in ("consistent", "slower than claimed") for f in rate["fits"]),
+check("every fit has a verdict", all(f["verdict"] in ("consistent", "inconclusive", "slower than claimed") for f in rate["fits"]),
       str([f["verdict"] for f in rate["fits"]]))
 check("cells recorded", len(rate["cells"]) == len(read(os.path.join(study, "rate.csv")).splitlines()) - 1)
 check("not a terminal: no progress display", "\r" not in err, repr(err[:200]))
@@ -77,12 +77,27 @@ for args, what, needle in [(["--seeds", "0"], "seeds 0", "--seeds"), (["--c-eta"
                            (["--agents", "0,2"], "n = 0", "--agents"),
                            (["--topologies", "hypercube", "--agents", "3"], "hypercube on 3", "--topologies"),
                            (["--iterations", "10,10"], "repeated T", "--iterations"),
-                           (["--c-b", "nan"], "c_B nan", "--c-b")]:
+                           (["--c-b", "nan"], "c_B nan", "--c-b"),
+                           (["--schedule", "nosuch"], "unknown schedule", "--schedule"),
+                           (["--schedule", "theorem", "--algorithms", "mdnpg,mdpgt"], "mdpgt with the theorem schedule",
+                            "--algorithms")]:
     bad = os.path.join(tmp, "bad")
     rc, out, err = run("rate", "--out", bad, "--quick", *args)
     check(f"rate exit 2: {what}", rc == 2 and needle in err and not os.path.exists(bad), f"rc={rc} err={err[:300]}")
 rc, out, err = run("rate", "--quick")
 check("rate without --out: exit 2", rc == 2, err[:200])
+
+# The theorem schedule: mdnpg only by default, the conditions recorded per cell and summarised.
+th = os.path.join(tmp, "theorem")
+rc, out, err = run("rate", "--out", th, "--quick", "--schedule", "theorem", "--threads", "2")
+check("theorem schedule exits 0", rc == 0, err[:500])
+threp = json.loads(read(os.path.join(th, "rate.json"))) if rc == 0 else {"cells": [], "theorem": {}}
+check("theorem schedule: mdnpg only", {c["algorithm"] for c in threp["cells"]} == {"mdnpg"}, str(threp["cells"][:1]))
+check("theorem schedule: conditions per cell", all("theorem" in c and "eta_max" in c["theorem"] for c in threp["cells"]))
+n_hold = sum(c["theorem"]["conditions_hold"] for c in threp["cells"])
+check("theorem schedule: summary printed and recorded",
+      f"the Theorem's conditions hold in {n_hold} of {len(threp['cells'])} cells" in out
+      and threp["theorem"].get("conditions_hold") == n_hold, out[-400:])
 
 # The report: rate.json + a check.json and a generic figure with a hostile name.
 hostile = "</script><script>alert(1)</script>\"; system(\"rm\")"

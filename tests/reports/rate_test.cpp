@@ -10,6 +10,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "mdnpg/tabular/environments.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/random.hpp"
 #include "mdnpg/verify/rate.hpp"
@@ -118,6 +119,43 @@ TEST(SlopeFit, NegativeControlDetectsASlowerRate) {
   EXPECT_EQ(slope_verdict(synthetic(-1.0, 0.3, 1, rng2)), "undetermined");
 }
 
+// Every branch of slope_verdict on hand-made intervals (no fit involved), with the boundaries
+// (ci_low exactly -2/3, ci_high exactly 0) on the side the documented rule puts them.
+TEST(SlopeVerdict, EveryBranch) {
+  const auto est = [](double lo, double hi, int seeds = 4) {
+    SlopeEstimate e;
+    e.slope = (lo + hi) / 2;
+    e.ci_low = lo;
+    e.ci_high = hi;
+    e.seeds = seeds;
+    return e;
+  };
+  EXPECT_EQ(slope_verdict(est(-1.0, -0.5)), "consistent");
+  EXPECT_EQ(slope_verdict(est(kClaimedExponent, -1e-3)), "consistent");  // ci_low = claimed is within
+  EXPECT_EQ(slope_verdict(est(-1.0, 0.2)), "inconclusive");              // contains -2/3 and 0
+  EXPECT_EQ(slope_verdict(est(-1.0, 0.0)), "inconclusive");              // ci_high = 0: no decay within
+  EXPECT_EQ(slope_verdict(est(-0.6, -0.1)), "slower than claimed");
+  EXPECT_EQ(slope_verdict(est(-0.5, 0.3)), "slower than claimed");       // above -2/3 even though it reaches 0
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(slope_verdict(est(nan, nan, 1)), "undetermined");
+  // Negative control: a wide interval that the old two-way rule called "consistent" is not.
+  EXPECT_NE(slope_verdict(est(-3.0, 2.0)), "consistent");
+}
+
+// Noise so large that one study's CI spans both -2/3 and 0 is reported inconclusive, not
+// consistent: true slope -2/3, sigma = 3 in log y, S = 3 seeds: per-seed slope sd = 3/5.14 = 0.58,
+// CI half-width ~ t_2 (4.30) * 0.58 / sqrt(3) = 1.45 > 2/3, so both ends are reached in most studies.
+TEST(SlopeVerdict, HugeNoiseIsInconclusive) {
+  Rng rng(derive_seed(2024, 4));
+  int inconclusive = 0;
+  const int R = 200;
+  for (int r = 0; r < R; ++r)
+    if (slope_verdict(synthetic(kClaimedExponent, 3.0, 3, rng)) == "inconclusive") ++inconclusive;
+  // The CI covers both points when ci_high >= 0 and ci_low <= -2/3: with the half-width ~1.45 and
+  // the centre within ~0.58 of -2/3, well over half of the studies; require half.
+  EXPECT_GE(inconclusive, R / 2);
+}
+
 // --- the sweep --------------------------------------------------------------------------------
 
 RateStudyOptions tiny() {
@@ -189,7 +227,7 @@ TEST(RateStudy, CellsAndFits) {
   EXPECT_EQ(res.fits.size(), 2u * (1 + 2 + 2));
   for (const auto& f : res.fits) {
     EXPECT_EQ(f.estimate.seeds, 2);
-    EXPECT_TRUE(f.verdict == "consistent" || f.verdict == "slower than claimed") << f.describe();
+    EXPECT_TRUE(f.verdict == "consistent" || f.verdict == "inconclusive" || f.verdict == "slower than claimed") << f.describe();
     EXPECT_LE(f.estimate.ci_low, f.estimate.slope);
   }
   fs::remove_all(dir);
@@ -293,6 +331,128 @@ TEST(RateStudy, InvalidOptionsNameTheOption) {
   expect_field(o, "--topologies");
   EXPECT_THROW(parse_rate_algorithm("nosuch"), InvalidInput);
   EXPECT_EQ(parse_rate_algorithm("decentralized-pg"), RateAlgorithm::DecentralizedPg);
+}
+
+// --- the theorem schedule -------------------------------------------------------------------
+
+/// The Theorem's constants by hand (the paper's formulas, not proofs_checks): tabular softmax
+/// G = 2, M = 1/2, R = max |r| over the agents' Garnets, baseline 0, mu_F = eps, W_omega = 0.
+struct HandConstants {
+  double L, Phi2, kappa, mu, g;
+};
+HandConstants hand_constants(const RateStudyOptions& o, int n, double rho) {
+  double R = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto m = tabular::garnet({.num_states = o.num_states, .num_actions = o.num_actions, .branching = o.branching,
+                                    .gamma = o.gamma, .horizon = o.horizon, .seed = derive_seed(o.root_seed, static_cast<std::uint64_t>(i))});
+    R = std::max({R, std::abs(m.reward_range().min), std::abs(m.reward_range().max)});
+  }
+  const double G = 2, M = 0.5, H = o.horizon, omg = 1 - o.gamma;
+  const double L = R * H * (M + H * G) / omg, Lg = H * M * R / omg, Cg = H * std::sqrt(G) * R / omg;
+  const double Comega2 = H * (2 * H * G + M) * (0 + 1);
+  return {L, Lg * Lg + Cg * Cg * Comega2, G / o.damping, o.damping, 1 - rho * rho};
+}
+
+TEST(TheoremSchedule, EqualsTheCorollarysChoiceOfHandComputedConstants) {
+  auto o = tiny();
+  o.algorithms = {RateAlgorithm::Mdnpg};
+  o.schedule = RateScheduleKind::Theorem;
+  // n = 4 on the ring with weights 1/3: W = (I + A)/3, eigenvalues (1 + 2 cos(pi k/2))/3, rho = 1/3.
+  const int n = 4, T = 100;
+  TheoremConditions cond;
+  const auto s = theorem_schedule(o, {RateAlgorithm::Mdnpg, "ring", n, T, 0}, &cond);
+  const auto h = hand_constants(o, n, 1.0 / 3.0);
+  // eta: about 15 roundings on each side (products, quotients, sqrt, cbrt, pow(n, 2/3)) plus
+  // rho from an SVD (relative error ~1e-15, entering eta_max through (1-rho^2)^3 with gain ~1):
+  // 1e-13 relative is ~400 eps, generous for rounding yet far below any formula error (a factor).
+  const double eta = h.mu * std::pow(n, 2.0 / 3) / (h.kappa * std::sqrt(h.L * h.L + h.Phi2) * std::cbrt(T));
+  EXPECT_NEAR(s.step_size, eta, 1e-13 * eta);
+  const double beta = std::cbrt(n) / std::pow(T, 2.0 / 3);  // 0.0736: not clipped
+  EXPECT_NEAR(s.momentum, beta, 8 * kEps * beta);
+  EXPECT_EQ(s.batch_size, 2);  // ceil(100^(1/3) / 4^(2/3)) = ceil(1.842) = 2
+  EXPECT_LT(s.step_size, 1e-5);  // the Theorem's step: mu_F / (kappa_F sqrt(L^2 + Phi^2)) ~ 5.6e-6 before n, T
+  ASSERT_TRUE(cond.computed);
+  const double eta_max = h.mu * std::pow(h.g, 3) / (h.kappa * std::sqrt(1632000.0 * (h.L * h.L + h.Phi2)));
+  EXPECT_NEAR(cond.eta_max, eta_max, 1e-13 * eta_max);
+  const double beta_min = 1632000.0 * (h.L * h.L + h.Phi2) * h.kappa * h.kappa * eta * eta / (n * h.mu * h.mu * std::pow(h.g, 6));
+  EXPECT_NEAR(cond.beta_min, beta_min, 1e-12 * beta_min);  // eta^2 doubles eta's relative error, (1-rho^2)^6 gives 6x rho's
+  EXPECT_EQ(cond.beta_max, 0.25);
+  const double T_min = std::pow(1632000.0, 1.5) * n * n / std::pow(h.g, 9);
+  EXPECT_NEAR(cond.corollary_T_min, T_min, 1e-12 * T_min);
+  // The conditions fail at this T: eta < eta_max iff T > T_min (~1e11 here), and the Corollary's
+  // beta is 1632000/(1-rho^2)^6 times below beta_min(eta) whatever T.
+  EXPECT_FALSE(cond.eta_below_max);
+  EXPECT_FALSE(cond.beta_in_range);
+  EXPECT_FALSE(cond.T_at_least_min);
+  EXPECT_FALSE(cond.holds());
+  EXPECT_NEAR(cond.beta_min / s.momentum, 1632000.0 / std::pow(h.g, 6), 1e-12 * 1632000.0 / std::pow(h.g, 6));
+  // Clipping: beta = n^(1/3)/T^(2/3) > 1 for T < sqrt(n): n = 4, T = 1 gives 1.587 -> 1.
+  TheoremConditions c1;
+  EXPECT_EQ(theorem_schedule(o, {RateAlgorithm::Mdnpg, "ring", 4, 1, 0}, &c1).momentum, 1.0);
+  EXPECT_GT(c1.corollary_beta, 1.0);
+  // Only MDNPG has the Theorem.
+  EXPECT_THROW(theorem_schedule(o, {RateAlgorithm::Mdpgt, "ring", 4, 1, 0}, nullptr), InvalidInput);
+}
+
+TEST(TheoremSchedule, NegativeControlTheStepConditionFlipsAtTheCorollarysThreshold) {
+  // n = 1 (W = [1], rho = 0): T_min = 1632000^(3/2) = 2.085e9 < INT_MAX, and eta < eta_max iff
+  // T > T_min (the two differ by (T_min/T)^(1/3)). Just below, the flags are false; just above,
+  // the step and T flags are true, so they can report a holding condition. beta stays out of its
+  // range (beta_min = 1632000 beta), so the Theorem's conditions as a whole still fail.
+  auto o = tiny();
+  o.algorithms = {RateAlgorithm::Mdnpg};
+  const double T_min = std::pow(1632000.0, 1.5);
+  TheoremConditions below, above;
+  theorem_schedule(o, {RateAlgorithm::Mdnpg, "single", 1, static_cast<int>(T_min * 0.99), 0}, &below);
+  theorem_schedule(o, {RateAlgorithm::Mdnpg, "single", 1, static_cast<int>(T_min * 1.02), 0}, &above);
+  EXPECT_FALSE(below.eta_below_max);
+  EXPECT_FALSE(below.T_at_least_min);
+  EXPECT_TRUE(above.eta_below_max);
+  EXPECT_TRUE(above.T_at_least_min);
+  EXPECT_FALSE(above.beta_in_range);
+  EXPECT_FALSE(above.holds());
+}
+
+TEST(TheoremSchedule, StudyRecordsTheConditionsAndResumes) {
+  auto o = tiny();
+  o.algorithms = {RateAlgorithm::Mdnpg};
+  o.schedule = RateScheduleKind::Theorem;
+  const auto dir = fresh_dir("theorem");
+  const auto res = run_rate_study(o, dir.string());
+  ASSERT_EQ(res.cells.size(), 8u);
+  for (const auto& c : res.cells) {
+    EXPECT_TRUE(c.theorem.computed);
+    EXPECT_FALSE(c.theorem.holds());
+    TheoremConditions again;
+    const auto s = theorem_schedule(o, c.cell, &again);
+    EXPECT_EQ(c.schedule.step_size, s.step_size);
+    EXPECT_EQ(c.theorem.eta_max, again.eta_max);
+  }
+  EXPECT_NE(theorem_summary(res.cells).find("hold in 0 of 8 cells"), std::string::npos) << theorem_summary(res.cells);
+  const auto j = to_json(o, res);
+  EXPECT_EQ(j.at("theorem").at("conditions_hold"), 0);
+  EXPECT_EQ(j.at("theorem").at("cells"), 8);
+  const std::string expected = j.dump(1) + to_csv(res);
+  const auto again = run_rate_study(o, dir.string());  // every cell read back, theorem fields included
+  EXPECT_EQ(again.cells_from_disk, 8);
+  EXPECT_EQ(to_json(o, again).dump(1) + to_csv(again), expected);
+  // The practical schedule's cells are another study (fingerprint), and its cells carry no theorem record.
+  auto p = o;
+  p.schedule = RateScheduleKind::Practical;
+  EXPECT_NE(study_fingerprint(p), study_fingerprint(o));
+  EXPECT_FALSE(run_cell(p, res.cells[0].cell).theorem.computed);
+  EXPECT_EQ(theorem_summary({run_cell(p, res.cells[0].cell)}), "");
+  // Other algorithms are rejected with this schedule, naming --algorithms.
+  auto bad = o;
+  bad.algorithms = {RateAlgorithm::Mdnpg, RateAlgorithm::Mdpgt};
+  try {
+    validate(bad);
+    ADD_FAILURE() << "accepted mdpgt with the theorem schedule";
+  } catch (const InvalidInput& e) {
+    EXPECT_EQ(e.field(), "--algorithms");
+  }
+  EXPECT_THROW(parse_rate_schedule("nosuch"), InvalidInput);
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -19,7 +19,7 @@ Command make_rate_command() {
   c.name = "rate";
   c.summary = "rate study: the Corollary's schedule, log-log slopes in nT, T and n vs the claimed -2/3";
   c.run = [](const std::vector<std::string>& args, std::ostream& out, std::ostream& err) -> int {
-    std::string out_dir;
+    std::string out_dir, schedule = "practical";
     bool quick = false;
     std::vector<std::string> algorithms, topologies;
     std::vector<int> agents, iterations;
@@ -35,6 +35,10 @@ Command make_rate_command() {
     app.add_option("--topologies", topologies, "comma-separated topology names (default ring)")->delimiter(',');
     app.add_option("--agents", agents, "comma-separated n values (default 1,2,4,8)")->delimiter(',');
     app.add_option("--iterations", iterations, "comma-separated T values (default 10,32,100,316,1000,3162,10000)")->delimiter(',');
+    app.add_option("--schedule", schedule,
+                   "practical (default: the constants c_eta, c_beta, c_B) or theorem (the Corollary's choice with the Theorem's "
+                   "own constants of each cell, W_omega = 0: an optimistic upper bound on the Theorem's step; mdnpg only, and "
+                   "the default --algorithms becomes mdnpg)");
     app.add_flag("--same-model", o.same_model,
                  "every agent samples agent 0's Garnet, so V does not change with n (isolates the speedup in n)");
     app.add_option("--seeds", o.seeds, "replicates per cell (default 4; the CI needs >= 2)");
@@ -59,6 +63,10 @@ Command make_rate_command() {
       o.topologies = q.topologies;
       if (!app.count("--seeds")) o.seeds = q.seeds;
     }
+    o.schedule = verify::parse_rate_schedule(schedule, "--schedule");
+    // Only MDNPG has the Theorem: its schedule runs mdnpg alone unless --algorithms says otherwise
+    // (and then validate() rejects any other algorithm).
+    if (o.schedule == verify::RateScheduleKind::Theorem) o.algorithms = {verify::RateAlgorithm::Mdnpg};
     if (!algorithms.empty()) {
       o.algorithms.clear();
       for (const auto& a : algorithms) o.algorithms.push_back(verify::parse_rate_algorithm(a, "--algorithms"));
@@ -84,8 +92,10 @@ Command make_rate_command() {
     write_file_atomically((dir / "rate.json").string(), verify::to_json(o, res).dump(1) + "\n");
     write_file_atomically((dir / "rate.csv").string(), verify::to_csv(res));
     out << "# mdnpg rate: " << res.cells.size() << " cells (" << res.cells_from_disk << " read back), " << res.fits.size()
-        << " fits; claimed exponent -2/3 as a bound (consistent: CI reaches <= -2/3; slower than claimed: CI above)\n";
+        << " fits; claimed exponent -2/3 as a bound (consistent: CI reaches <= -2/3 and stays < 0; inconclusive: CI "
+           "contains both -2/3 and 0; slower than claimed: CI above -2/3)\n";
     for (const auto& f : res.fits) out << f.describe() << "\n";
+    if (const auto summary = verify::theorem_summary(res.cells); !summary.empty()) out << "# theorem schedule: " << summary << "\n";
     return kExitOk;
   };
   return c;

@@ -23,6 +23,8 @@
 #include "mdnpg/core/baselines.hpp"
 #include "mdnpg/core/graph.hpp"
 #include "mdnpg/core/mdnpg.hpp"
+#include "mdnpg/proofs_checks/instance.hpp"
+#include "mdnpg/proofs_checks/theorem_checks.hpp"
 #include "mdnpg/tabular/environments.hpp"
 #include "mdnpg/tabular/exact.hpp"
 #include "mdnpg/tabular/error.hpp"
@@ -120,7 +122,10 @@ SlopeEstimate estimate_slope(const std::vector<std::pair<std::vector<double>, st
 
 std::string slope_verdict(const SlopeEstimate& e, double claimed) {
   if (!std::isfinite(e.ci_low) || !std::isfinite(e.ci_high)) return "undetermined";
-  return e.ci_low <= claimed ? "consistent" : "slower than claimed";
+  if (e.ci_low > claimed) return "slower than claimed";
+  // ci_low <= claimed: a slope at least as steep as claimed is within the CI. If the CI also
+  // reaches 0, "no decay" is within it too: the data cannot tell the claim from no decay.
+  return e.ci_high >= 0 ? "inconclusive" : "consistent";
 }
 
 // --- algorithms, options ----------------------------------------------------------------------
@@ -140,6 +145,16 @@ RateAlgorithm parse_rate_algorithm(const std::string& name, const std::string& s
   std::string shown;
   for (unsigned char ch : name) shown += (ch >= 0x20 && ch < 0x7f) ? static_cast<char>(ch) : '?';
   throw InvalidInput("options", source, "", shown, "one of mdnpg, mdpgt, decentralized-pg");
+}
+
+std::string to_string(RateScheduleKind k) { return k == RateScheduleKind::Theorem ? "theorem" : "practical"; }
+
+RateScheduleKind parse_rate_schedule(const std::string& name, const std::string& source) {
+  for (auto k : {RateScheduleKind::Practical, RateScheduleKind::Theorem})
+    if (to_string(k) == name) return k;
+  std::string shown;
+  for (unsigned char ch : name) shown += (ch >= 0x20 && ch < 0x7f) ? static_cast<char>(ch) : '?';
+  throw InvalidInput("options", source, "", shown, "one of practical, theorem");
 }
 
 RateStudyOptions default_rate_study() {
@@ -190,6 +205,53 @@ graph::SparseMatrix cell_mixing_matrix(const RateStudyOptions& o, const std::str
   return graph::mixing_matrix(topo.graph, scheme);
 }
 
+/// The agents' models of a cell with n agents (see RateStudyOptions).
+core::AgentModels cell_models(const RateStudyOptions& o, int n) {
+  core::AgentModels models;
+  for (int i = 0; i < n; ++i)
+    models.mdps.push_back(tabular::garnet({.num_states = o.num_states, .num_actions = o.num_actions, .branching = o.branching,
+                                           .gamma = o.gamma, .horizon = o.horizon,
+                                           .seed = derive_seed(o.root_seed, o.same_model ? 0 : static_cast<std::uint64_t>(i))}));
+  models.parametrization = tabular::SoftmaxParametrization::tabular(o.num_states, o.num_actions);
+  return models;
+}
+
+/// MDNPG's options of a cell apart from the schedule (the damped exact Fisher, one thread).
+core::MdnpgOptions mdnpg_options(const RateStudyOptions& o, RateAlgorithm a) {
+  core::MdnpgOptions mo;
+  mo.threads = 1;
+  mo.preconditioner.damping = o.damping;
+  if (a == RateAlgorithm::Mdpgt) mo.preconditioner.kind = core::PreconditionerKind::Identity;
+  return mo;
+}
+
+RateSchedule theorem_schedule_for(const RateStudyOptions& o, const RateCell& cell, const core::AgentModels& models,
+                                  const graph::SparseMatrix& W, TheoremConditions* cond) {
+  if (cell.algorithm != RateAlgorithm::Mdnpg)
+    throw InvalidInput("options", "--algorithms", "", to_string(cell.algorithm), "mdnpg only with --schedule theorem");
+  const int T = cell.iterations;
+  const auto c = proofs_checks::paper_constants(models, Eigen::MatrixXd(W), mdnpg_options(o, cell.algorithm));
+  const auto k = proofs_checks::theorem_constants_given_W_omega(c, kTheoremWOmega);
+  const auto ch = proofs_checks::corollary_choice(k, static_cast<double>(T));
+  RateSchedule s;
+  s.step_size = ch.eta;
+  s.momentum = std::min(1.0, ch.beta);  // clipped so beta is a weight, as the practical schedule
+  s.batch_size = static_cast<int>(std::max(1.0, ch.B));  // ceil(T^{1/3}/n^{2/3}) <= 100 for T <= 1e6
+  if (cond != nullptr) {
+    cond->computed = true;
+    cond->W_omega = kTheoremWOmega;
+    cond->eta_max = k.eta_max;
+    cond->eta_below_max = s.step_size < k.eta_max;
+    cond->beta_min = k.beta_min(s.step_size);
+    cond->beta_max = k.beta_max();
+    cond->beta_in_range = cond->beta_min <= s.momentum && s.momentum < cond->beta_max;
+    cond->corollary_T_min = k.corollary_T_min;
+    cond->T_at_least_min = static_cast<double>(T) >= k.corollary_T_min;
+    cond->corollary_beta = ch.beta;
+  }
+  return s;
+}
+
 double rho_of(const graph::SparseMatrix& W) {
   Eigen::MatrixXd M = Eigen::MatrixXd(W);
   M.array() -= 1.0 / static_cast<double>(M.rows());
@@ -199,6 +261,11 @@ double rho_of(const graph::SparseMatrix& W) {
 
 void validate(const RateStudyOptions& o) {
   if (o.algorithms.empty()) throw InvalidInput("options", "--algorithms", "", "", "at least one algorithm");
+  if (o.schedule == RateScheduleKind::Theorem)
+    for (auto a : o.algorithms)
+      if (a != RateAlgorithm::Mdnpg)
+        throw InvalidInput("options", "--algorithms", "", to_string(a),
+                           "mdnpg only with --schedule theorem (Theorem `main result` is about MDNPG)");
   if (o.agents.empty()) throw InvalidInput("options", "--agents", "", "", "at least one n");
   if (o.iterations.empty()) throw InvalidInput("options", "--iterations", "", "", "at least one T");
   for (int n : o.agents)
@@ -271,6 +338,24 @@ CellResult run_cell_impl(const RateStudyOptions& o, const RateCell& cell, Fisher
 
 CellResult run_cell(const RateStudyOptions& o, const RateCell& cell) { return run_cell_impl(o, cell, nullptr); }
 
+RateSchedule theorem_schedule(const RateStudyOptions& o, const RateCell& cell, TheoremConditions* conditions) {
+  return theorem_schedule_for(o, cell, cell_models(o, cell.agents), cell_mixing_matrix(o, cell.topology, cell.agents), conditions);
+}
+
+std::string theorem_summary(const std::vector<CellResult>& cells) {
+  int total = 0, hold = 0, T_ok = 0;
+  for (const auto& c : cells) {
+    if (!c.theorem.computed) continue;
+    ++total;
+    if (c.theorem.holds()) ++hold;
+    if (c.theorem.T_at_least_min) ++T_ok;
+  }
+  if (total == 0) return "";
+  return "the Theorem's conditions hold in " + std::to_string(hold) + " of " + std::to_string(total) +
+         " cells (eta < eta_max and beta_min(eta) <= beta < 1/n, constants of the theorem schedule with W_omega = " +
+         format_value(kTheoremWOmega) + "); T >= the Corollary's T_min in " + std::to_string(T_ok) + " of " + std::to_string(total);
+}
+
 FisherSnapshot fisher_at_end(const RateStudyOptions& o, const RateCell& cell) {
   FisherSnapshot f;
   run_cell_impl(o, cell, &f);
@@ -282,15 +367,11 @@ CellResult run_cell_impl(const RateStudyOptions& o, const RateCell& cell, Fisher
   const int n = cell.agents, T = cell.iterations;
   CellResult r;
   r.cell = cell;
-  r.schedule = corollary_schedule(o.constants, n, T);
   r.run_seed = derive_seed(derive_seed(o.root_seed, kRunStream), static_cast<std::uint64_t>(cell.seed_index));
-  core::AgentModels models;
-  for (int i = 0; i < n; ++i)
-    models.mdps.push_back(tabular::garnet({.num_states = o.num_states, .num_actions = o.num_actions, .branching = o.branching,
-                                           .gamma = o.gamma, .horizon = o.horizon,
-                                           .seed = derive_seed(o.root_seed, o.same_model ? 0 : static_cast<std::uint64_t>(i))}));
-  models.parametrization = tabular::SoftmaxParametrization::tabular(o.num_states, o.num_actions);
+  const core::AgentModels models = cell_models(o, n);
   const auto W = cell_mixing_matrix(o, cell.topology, n);
+  r.schedule = o.schedule == RateScheduleKind::Theorem ? theorem_schedule_for(o, cell, models, W, &r.theorem)
+                                                       : corollary_schedule(o.constants, n, T);
   r.rho = rho_of(W);
   const core::InProcessCommunicator comm(W);
   const std::vector<double> theta0(static_cast<std::size_t>(models.parametrization->num_params()), 0.0);
@@ -304,15 +385,12 @@ CellResult run_cell_impl(const RateStudyOptions& o, const RateCell& cell, Fisher
     po.seed = r.run_seed;
     res = core::run_entropy_regularized_pg(models, comm, theta0, po);
   } else {
-    core::MdnpgOptions mo;
+    core::MdnpgOptions mo = mdnpg_options(o, cell.algorithm);
     mo.step_size = r.schedule.step_size;
     mo.momentum = r.schedule.momentum;
     mo.batch_size = r.schedule.batch_size;
     mo.iterations = T;
     mo.seed = r.run_seed;
-    mo.threads = 1;
-    mo.preconditioner.damping = o.damping;
-    if (cell.algorithm == RateAlgorithm::Mdpgt) mo.preconditioner.kind = core::PreconditionerKind::Identity;
     res = core::run_mdnpg(models, comm, theta0, mo);
   }
   // The paper's measured quantity: the mean over t = 0..T of (1/n) sum_i ||grad V(theta_i^t)||^2.
@@ -351,7 +429,7 @@ json study_fingerprint(const RateStudyOptions& o) {
   return {{"root_seed", o.root_seed}, {"c_eta", o.constants.c_eta}, {"c_beta", o.constants.c_beta},
           {"c_batch", o.constants.c_batch}, {"weights", o.weights}, {"num_states", o.num_states},
           {"num_actions", o.num_actions}, {"branching", o.branching}, {"horizon", o.horizon}, {"gamma", o.gamma},
-          {"damping", o.damping}, {"entropy_weight", o.entropy_weight},
+          {"damping", o.damping}, {"entropy_weight", o.entropy_weight}, {"schedule_kind", to_string(o.schedule)},
           {"model", o.same_model ? "garnet, every agent seed derive_seed(root_seed, 0)" : "garnet, agent i seed derive_seed(root_seed, i)"}};
 }
 
@@ -365,6 +443,13 @@ json to_json(const CellResult& r) {
   j["measured"] = number(r.measured);
   j["final_grad_norm2"] = number(r.final_grad_norm2);
   j["final_value"] = number(r.final_value);
+  if (r.theorem.computed) {
+    const auto& t = r.theorem;
+    j["theorem"] = {{"W_omega", number(t.W_omega)}, {"eta_max", number(t.eta_max)}, {"eta_below_max", t.eta_below_max},
+                    {"beta_min", number(t.beta_min)}, {"beta_max", number(t.beta_max)}, {"beta_in_range", t.beta_in_range},
+                    {"corollary_T_min", number(t.corollary_T_min)}, {"T_at_least_min", t.T_at_least_min},
+                    {"corollary_beta", number(t.corollary_beta)}, {"conditions_hold", t.holds()}};
+  }
   return j;
 }
 
@@ -383,6 +468,19 @@ CellResult cell_from_json(const json& j) {
   r.measured = get_number(j.at("measured"));
   r.final_grad_norm2 = get_number(j.at("final_grad_norm2"));
   r.final_value = get_number(j.at("final_value"));
+  if (j.contains("theorem")) {
+    const auto& t = j.at("theorem");
+    r.theorem.computed = true;
+    r.theorem.W_omega = get_number(t.at("W_omega"));
+    r.theorem.eta_max = get_number(t.at("eta_max"));
+    r.theorem.eta_below_max = t.at("eta_below_max").get<bool>();
+    r.theorem.beta_min = get_number(t.at("beta_min"));
+    r.theorem.beta_max = get_number(t.at("beta_max"));
+    r.theorem.beta_in_range = t.at("beta_in_range").get<bool>();
+    r.theorem.corollary_T_min = get_number(t.at("corollary_T_min"));
+    r.theorem.T_at_least_min = t.at("T_at_least_min").get<bool>();
+    r.theorem.corollary_beta = get_number(t.at("corollary_beta"));
+  }
   return r;
 }
 
@@ -605,11 +703,26 @@ json to_json(const RateStudyOptions& o, const RateStudyResult& r) {
   study["iterations"] = o.iterations;
   study["topologies"] = o.topologies;
   study["seeds"] = o.seeds;
-  study["schedule"] = "eta = c_eta n^(2/3) T^(-1/3), beta = min(1, c_beta n^(1/3) T^(-2/3)), B = max(1, ceil(c_batch T^(1/3) / n^(2/3)))";
+  study["schedule"] =
+      o.schedule == RateScheduleKind::Theorem
+          ? "the Corollary's eta = mu_F n^(2/3) / (kappa_F sqrt(L^2 + Phi^2) T^(1/3)), beta = min(1, n^(1/3) T^(-2/3)), "
+            "B = max(1, ceil(T^(1/3) / n^(2/3))) with the Theorem's global constants of each cell's models and W "
+            "(mu_F = damping, kappa_F = G/mu_F, nubar^2 <= C_g^2) and W_omega = 0 (its global value is +inf; 0 is the "
+            "most favourable value, so this is an optimistic upper bound on the step the Theorem allows)"
+          : "eta = c_eta n^(2/3) T^(-1/3), beta = min(1, c_beta n^(1/3) T^(-2/3)), B = max(1, ceil(c_batch T^(1/3) / n^(2/3)))";
   study["measured"] = "mean over t = 0..T of (1/n) sum_i ||grad V(theta_i^t)||^2 (exact)";
   json j = {{"kind", "rate-study"}, {"claimed_exponent", kClaimedExponent}, {"study", study}, {"cells", json::array()},
             {"fits", json::array()}};
   for (const auto& c : r.cells) j["cells"].push_back(to_json(c));
+  if (o.schedule == RateScheduleKind::Theorem) {
+    int hold = 0, T_ok = 0;
+    for (const auto& c : r.cells) {
+      hold += c.theorem.holds() ? 1 : 0;
+      T_ok += c.theorem.T_at_least_min ? 1 : 0;
+    }
+    j["theorem"] = {{"W_omega", kTheoremWOmega}, {"cells", r.cells.size()}, {"conditions_hold", hold},
+                    {"T_at_least_corollary_T_min", T_ok}, {"summary", theorem_summary(r.cells)}};
+  }
   j["fisher"] = {{"cell", r.fisher.cell.id()}, {"matrix", r.fisher.matrix}};
   for (const auto& f : r.fits)
     j["fits"].push_back({{"algorithm", to_string(f.algorithm)}, {"topology", f.topology}, {"kind", f.kind},
@@ -625,12 +738,19 @@ std::string to_csv(const RateStudyResult& r) {
   std::ostringstream os;
   os << std::setprecision(17);
   os << "algorithm,topology,agents,iterations,seed_index,run_seed,step_size,momentum,batch_size,rho,measured,final_grad_norm2,"
-        "final_value\n";
-  for (const auto& c : r.cells)
+        "final_value,eta_max,eta_below_max,beta_min,beta_max,beta_in_range,corollary_T_min,T_at_least_min\n";
+  for (const auto& c : r.cells) {
     os << to_string(c.cell.algorithm) << ',' << c.cell.topology << ',' << c.cell.agents << ',' << c.cell.iterations << ','
        << c.cell.seed_index << ',' << c.run_seed << ',' << c.schedule.step_size << ',' << c.schedule.momentum << ','
-       << c.schedule.batch_size << ',' << c.rho << ',' << c.measured << ',' << c.final_grad_norm2 << ',' << c.final_value
-       << "\n";
+       << c.schedule.batch_size << ',' << c.rho << ',' << c.measured << ',' << c.final_grad_norm2 << ',' << c.final_value;
+    if (c.theorem.computed)
+      os << ',' << c.theorem.eta_max << ',' << (c.theorem.eta_below_max ? 1 : 0) << ',' << c.theorem.beta_min << ','
+         << c.theorem.beta_max << ',' << (c.theorem.beta_in_range ? 1 : 0) << ',' << c.theorem.corollary_T_min << ','
+         << (c.theorem.T_at_least_min ? 1 : 0);
+    else
+      os << ",,,,,,,";
+    os << "\n";
+  }
   return os.str();
 }
 

@@ -61,6 +61,13 @@ struct PaperConstants {
 /// nubar2_path need the run's exact detail (0 without it).
 PaperConstants paper_constants(const RunInstance& r);
 
+/// The same constants for a configuration that has not been run (no RunInstance): agents'
+/// models, the mixing matrix W and MDNPG's options (preconditioner F + eps I). Exactly
+/// paper_constants of a RunInstance with these fields and no iterates, so the path-local values
+/// W_omega_path and nubar2_path are 0 (C_omega2, Phi2 are those of W_omega = 0); the global
+/// values (rho, mu_F, G, M, L, L_g, C_g, kappa_F, nubar2_Cg) do not depend on a run.
+PaperConstants paper_constants(const core::AgentModels& models, const Eigen::MatrixXd& W, const core::MdnpgOptions& options);
+
 /// rho = ||W - J/n||_2 by a dense SVD.
 double spectral_gap_rho(const Eigen::MatrixXd& W);
 

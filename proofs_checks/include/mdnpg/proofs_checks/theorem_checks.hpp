@@ -44,6 +44,16 @@ struct TheoremConstants {
 /// The constants of a run in the two forms. delta_upper: an upper bound on Delta (B13).
 TheoremConstants theorem_constants(const PaperConstants& c, const RunInstance& r, double delta_upper, bool global);
 
+/// The Theorem's constants in the global form (the paper's sup values, nubar^2 <= C_g^2) except
+/// W_omega (Assumption `assumption 5`), which is given: its global value is +inf for softmax
+/// policies (theorem_constants(..., global = true)), so a finite W_omega is a choice, e.g.
+/// W_omega = 0, the most favourable one: C_omega^2 = H (2 H G + M)(W_omega + 1), Phi^2 and so
+/// eta_max, beta_min and the Corollary's eta are monotone in W_omega, and W_omega = 0 gives the
+/// largest eta_max and Corollary step any valid W_omega could give. form = "global, W_omega = <value>".
+/// Needs no run: Delta and ||gradtilde V(theta^0)||^2 are not computed (NaN, so bound() is NaN
+/// rather than a wrong number); everything the conditions and corollary_choice use is set.
+TheoremConstants theorem_constants_given_W_omega(const PaperConstants& c, double W_omega);
+
 /// The upper end of the bracket on Delta = V* - V(thetabar^0) (B13, `delta_bracket` of the
 /// assumption checks): the non-stationary DP optimum, which keeps the Theorem's bound valid.
 double delta_upper_bound(const RunInstance& r);

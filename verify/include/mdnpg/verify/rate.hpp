@@ -7,8 +7,9 @@
 // This is NOT a test of the Corollary as stated: its bound needs T > 1632000^{3/2} n^2/(1-rho^2)^9
 // (about 2e9 n^2 for rho = 0), far beyond any run here. The claimed exponent -2/3 is treated as
 // a bound on the slope (an upper bound on the measured quantity's decay rate would be "at least
-// as fast as (nT)^{-2/3}"): a fitted slope <= -2/3 within its CI is "consistent"; a CI entirely
-// above -2/3 is "slower than claimed". Both are reported with the CI.
+// as fast as (nT)^{-2/3}"): a fitted slope <= -2/3 within its CI is "consistent" when the CI
+// also excludes 0 and "inconclusive" when it reaches 0 too (claim and no decay both within it);
+// a CI entirely above -2/3 is "slower than claimed". All are reported with the CI.
 //
 // The measured quantity of a run is the paper's: with theta_out uniform over {theta_i^t : i < n,
 // t = 0..T} (the output rule of Algorithm `alg: moentum pg`), E[||grad V(theta_out)||^2 | path] =
@@ -55,6 +56,45 @@ int corollary_batch_size(const ScheduleConstants& c, int n, int T);
 /// All three; n >= 1, T >= 1 (throws InvalidInput otherwise).
 RateSchedule corollary_schedule(const ScheduleConstants& c, int n, int T);
 
+/// Which (eta, beta, B) a cell runs with.
+///   Practical: corollary_schedule with ScheduleConstants (above), the default.
+///   Theorem:   the Corollary's choice (proofs_checks::corollary_choice) with the Theorem's own
+///              constants computed for the cell's models and W (proofs_checks::paper_constants):
+///              the paper's global values L, L_g, C_g, G, M, mu_F = damping eps of (F + eps I),
+///              kappa_F = G/mu_F, nubar^2 <= C_g^2, except W_omega (Assumption `assumption 5`),
+///              whose global value is +inf for softmax (Assumption 2.4 fails: Var(omega) is
+///              unbounded, proofs_checks/README.md). W_omega = kTheoremWOmega = 0 is used, the most
+///              favourable value: Phi^2 grows with W_omega, so W_omega = 0 gives the largest step
+///              (and eta_max) any valid W_omega could give, and the study is an optimistic upper
+///              bound on what the Theorem allows. beta is clipped to <= 1 and B to >= 1 as in the
+///              practical schedule (the Corollary's B = ceil(T^{1/3}/n^{2/3}) is >= 1 anyway; its
+///              beta = n^{1/3}/T^{2/3} exceeds 1 only for T < sqrt(n)). Only MDNPG has this Theorem:
+///              validate() rejects other algorithms with this schedule.
+enum class RateScheduleKind { Practical, Theorem };
+std::string to_string(RateScheduleKind k);  ///< practical, theorem
+/// Throws InvalidInput(source, ...) for an unknown name.
+RateScheduleKind parse_rate_schedule(const std::string& name, const std::string& source = "--schedule");
+/// W_omega of the theorem schedule (see RateScheduleKind::Theorem).
+inline constexpr double kTheoremWOmega = 0.0;
+
+/// Whether a theorem-schedule cell satisfies the conditions of Theorem `main result` and of
+/// Corollary `corollary`, with the constants of RateScheduleKind::Theorem (W_omega = 0) and the
+/// (eta, beta) the cell actually ran with (beta after clipping).
+struct TheoremConditions {
+  bool computed = false;     ///< true for theorem-schedule cells only
+  double W_omega = 0;        ///< the W_omega used (kTheoremWOmega)
+  double eta_max = 0;        ///< mu_F (1-rho^2)^3 / (kappa_F sqrt(1632000 (L^2 + Phi^2)))
+  bool eta_below_max = false;  ///< eta < eta_max (strict, as in the Theorem)
+  double beta_min = 0;       ///< 1632000 (L^2+Phi^2) kappa_F^2 eta^2 / (n mu_F^2 (1-rho^2)^6)
+  double beta_max = 0;       ///< 1/n
+  bool beta_in_range = false;  ///< beta_min <= beta < 1/n
+  double corollary_T_min = 0;  ///< 1632000^{3/2} n^2 / (1-rho^2)^9
+  bool T_at_least_min = false; ///< T >= corollary_T_min
+  double corollary_beta = 0;   ///< n^{1/3}/T^{2/3} before clipping
+  /// The Theorem's conditions: eta < eta_max and beta_min(eta) <= beta < 1/n.
+  bool holds() const { return computed && eta_below_max && beta_in_range; }
+};
+
 // ---------------------------------------------------------------------------------------------
 // Log-log slope fits with confidence intervals over seeds
 // ---------------------------------------------------------------------------------------------
@@ -91,8 +131,16 @@ SlopeEstimate estimate_slope(const std::vector<std::pair<std::vector<double>, st
 
 /// The claimed exponent of the Remark after Corollary `corollary`.
 inline constexpr double kClaimedExponent = -2.0 / 3.0;
-/// "consistent" (ci_low <= claimed: a slope at least as steep as claimed is within the CI),
-/// "slower than claimed" (ci_low > claimed), "undetermined" (no CI: fewer than 2 seeds).
+/// The verdict on a slope against the claimed exponent (-2/3 of the Remark after Corollary
+/// `corollary`, read as a bound: a decay at least as fast as (nT)^{-2/3}), from the 95% CI:
+///   "consistent"          ci_low <= claimed and ci_high < 0 (a slope as steep as claimed is in
+///                         the CI, and the CI excludes no decay);
+///   "inconclusive"        ci_low <= claimed and ci_high >= 0 (the CI contains both the claimed
+///                         exponent and 0: the data cannot tell the claimed decay from no decay);
+///   "slower than claimed" ci_low > claimed (the whole CI is above the claimed exponent);
+///   "undetermined"        no CI (fewer than 2 seeds).
+/// The comparisons are exact (no tolerance): the CI itself carries the statistical uncertainty,
+/// and its endpoints are never computed to be exactly -2/3 or 0 except by construction.
 std::string slope_verdict(const SlopeEstimate& e, double claimed = kClaimedExponent);
 
 // ---------------------------------------------------------------------------------------------
@@ -131,6 +179,7 @@ struct RateStudyOptions {
   double gamma = 0.9;
   double damping = 0.1;         ///< eps of MDNPG's (F + eps I)^{-1} (the released code's)
   double entropy_weight = 0.0;  ///< lambda of decentralized-pg (0: plain decentralized PG, so its stationary points are V's)
+  RateScheduleKind schedule = RateScheduleKind::Practical;  ///< `--schedule`; part of the fingerprint
   int threads = 0;              ///< cells in parallel; 0 = hardware concurrency. Results do not depend on it.
 };
 inline constexpr std::uint64_t kRunStream = 0x7261746573747564ULL;  // "ratestud"
@@ -139,7 +188,8 @@ inline constexpr std::uint64_t kRunStream = 0x7261746573747564ULL;  // "ratestud
 RateStudyOptions default_rate_study();
 RateStudyOptions quick_rate_study();
 
-/// Throws InvalidInput naming the option (--agents, --iterations, --seeds, --c-eta, ...) and value.
+/// Throws InvalidInput naming the option (--agents, --iterations, --seeds, --c-eta, ...) and value;
+/// --algorithms other than mdnpg with the theorem schedule.
 /// Every (topology, n) pair is built once, so a topology that cannot have n agents is reported here.
 void validate(const RateStudyOptions& o);
 
@@ -161,7 +211,15 @@ struct CellResult {
   double measured = 0;         ///< (1/(T+1)) sum_t (1/n) sum_i ||grad V(theta_i^t)||^2
   double final_grad_norm2 = 0; ///< (1/n) sum_i ||grad V(theta_i^T)||^2
   double final_value = 0;      ///< V(thetabar^T)
+  TheoremConditions theorem;   ///< computed for theorem-schedule cells
 };
+
+/// The theorem schedule of a cell (RateScheduleKind::Theorem), and its conditions in *conditions
+/// (may be null); independent of o.schedule. Throws InvalidInput for an algorithm other than mdnpg.
+RateSchedule theorem_schedule(const RateStudyOptions& o, const RateCell& cell, TheoremConditions* conditions);
+
+/// "the Theorem's conditions hold in k of N cells ..." over the theorem-schedule cells ("" if none).
+std::string theorem_summary(const std::vector<CellResult>& cells);
 
 /// Cells in a fixed order (algorithm, topology, n, T, seed), n = 1 once per algorithm.
 std::vector<RateCell> enumerate_cells(const RateStudyOptions& o);
