@@ -11,6 +11,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -142,6 +143,15 @@ struct RateCellIn {
   std::string algorithm, topology;
   int n = 0, T = 0, seed = 0;
   double measured = 0;
+  double step_size = kNaN;  ///< eta of the cell (optional in the file)
+  int theorem = -1;         ///< theorem schedule: conditions_hold (0/1); -1 without a theorem record
+};
+
+/// One rate section of the report: rate.json of `mdnpg rate` (the practical schedule) or
+/// rate-theorem/rate.json (the theorem schedule). `prefix` keeps its figure and table names apart.
+struct RateSection {
+  std::string heading;
+  std::string prefix;  ///< "" or e.g. "theorem_": figures <prefix>rate_<topology>, <prefix>speedup_<topology>, ...
 };
 struct RateFitIn {
   std::string algorithm, topology, kind, verdict;
@@ -168,7 +178,56 @@ void log_mean_ci(const std::vector<double>& ys, double* mean, double* lo, double
   *hi = std::exp(m + h);
 }
 
-void rate_blocks(const json& j, const std::string& file, std::vector<Block>& blocks) {
+/// The plain statement of a theorem-schedule study, derived from its cells: the range of the
+/// Theorem's step, how the measured quantity changes from the smallest to the largest T at equal
+/// (algorithm, topology, n) (ratio of geometric means over seeds), and the count of cells where
+/// the Theorem's conditions hold.
+std::string theorem_section_text(const std::vector<RateCellIn>& cells) {
+  double eta_lo = std::numeric_limits<double>::infinity(), eta_hi = 0;
+  int total = 0, hold = 0;
+  std::map<std::tuple<std::string, std::string, int>, std::map<int, std::vector<double>>> by_T;
+  for (const auto& c : cells) {
+    if (std::isfinite(c.step_size)) {
+      eta_lo = std::min(eta_lo, c.step_size);
+      eta_hi = std::max(eta_hi, c.step_size);
+    }
+    if (c.theorem >= 0) {
+      ++total;
+      hold += c.theorem;
+    }
+    if (c.measured > 0) by_T[{c.algorithm, c.topology, c.n}][c.T].push_back(c.measured);
+  }
+  double r_lo = std::numeric_limits<double>::infinity(), r_hi = 0;
+  int Tmin = 0, Tmax = 0;
+  for (const auto& [key, m] : by_T) {
+    if (m.size() < 2) continue;
+    const auto gmean = [](const std::vector<double>& v) {
+      double s = 0;
+      for (double y : v) s += std::log(y);
+      return std::exp(s / static_cast<double>(v.size()));
+    };
+    const double ratio = gmean(m.rbegin()->second) / gmean(m.begin()->second);
+    r_lo = std::min(r_lo, ratio);
+    r_hi = std::max(r_hi, ratio);
+    Tmin = m.begin()->first;
+    Tmax = m.rbegin()->first;
+  }
+  std::string t = "Result: ";
+  if (eta_hi > 0) t += "the Theorem's step eta is between " + fmt(eta_lo, 3) + " and " + fmt(eta_hi, 3) + " over the cells; ";
+  if (r_hi > 0) {
+    t += "from T = " + std::to_string(Tmin) + " to T = " + std::to_string(Tmax) +
+         " (equal n) the measured quantity changes by a factor between " + fmt(r_lo, 6) + " and " + fmt(r_hi, 6);
+    if (r_lo > 0.99 && r_hi < 1.01) t += ", i.e. it does not decrease measurably (within 1%)";
+    else if (r_hi < 1) t += ", i.e. it decreases";
+    t += "; ";
+  }
+  t += "the Theorem's conditions (eta < eta_max and beta_min(eta) <= beta < 1/n, with W_omega = 0) hold in " +
+       std::to_string(hold) + " of " + std::to_string(total) + " cells.";
+  return t;
+}
+
+void rate_blocks(const json& j, const std::string& file, std::vector<Block>& blocks,
+                 const RateSection& section = {"Rate study (CHECKLIST 10.5, Corollary corollary)", ""}) {
   const Reader r{file};
   if (r.str(j, "", "kind") != "rate-study") r.fail("/kind", j.at("kind"), "\"rate-study\"");
   const auto& study = r.at(j, "", "study");
@@ -184,6 +243,12 @@ void rate_blocks(const json& j, const std::string& file, std::vector<Block>& blo
     c.T = static_cast<int>(r.number(r.at(jc[k], p, "iterations"), p + "/iterations"));
     c.seed = static_cast<int>(r.number(r.at(jc[k], p, "seed_index"), p + "/seed_index"));
     c.measured = r.number(r.at(jc[k], p, "measured"), p + "/measured");
+    if (jc[k].contains("step_size")) c.step_size = r.number(jc[k].at("step_size"), p + "/step_size");
+    if (jc[k].contains("theorem")) {
+      const auto& th = jc[k].at("theorem");
+      if (!th.is_object()) r.fail(p + "/theorem", th, "an object");
+      c.theorem = r.boolean(th, p + "/theorem", "conditions_hold") ? 1 : 0;
+    }
     if (!(c.n >= 1 && c.T >= 1)) r.fail(p, jc[k], "agents >= 1 and iterations >= 1");
     cells.push_back(c);
   }
@@ -206,7 +271,10 @@ void rate_blocks(const json& j, const std::string& file, std::vector<Block>& blo
     fits.push_back(f);
   }
   const double claimed = -2.0 / 3.0;
-  blocks.push_back(heading("Rate study (CHECKLIST 10.5, Corollary corollary)"));
+  blocks.push_back(heading(section.heading));
+  bool theorem_schedule = false;
+  for (const auto& c : cells) theorem_schedule = theorem_schedule || c.theorem >= 0;
+  if (theorem_schedule) blocks.push_back(paragraph(theorem_section_text(cells)));
   blocks.push_back(paragraph(
       "Measured quantity: " + r.str(study, "/study", "measured", false) + ". Schedule: " + r.str(study, "/study", "schedule", false) +
       ". Points: geometric mean over seeds with the 95% Student-t interval of the mean log; lines: the least-squares "
@@ -236,7 +304,7 @@ void rate_blocks(const json& j, const std::string& file, std::vector<Block>& blo
   for (const auto& t : topologies) {
     // The rate plot: measured vs nT.
     Figure fig;
-    fig.name = file_stem("rate_" + t);
+    fig.name = file_stem(section.prefix + "rate_" + t);
     fig.title = "E||grad V(theta_out)||^2 vs nT (" + t + ")";
     fig.x_label = "nT";
     fig.y_label = "E||grad V(theta_out)||^2";
@@ -303,7 +371,7 @@ void rate_blocks(const json& j, const std::string& file, std::vector<Block>& blo
     blocks.push_back(b);
     // The speedup plot: measured vs n at the largest T.
     Figure sp;
-    sp.name = file_stem("speedup_" + t);
+    sp.name = file_stem(section.prefix + "speedup_" + t);
     sp.title = "E||grad V(theta_out)||^2 vs n at T = " + std::to_string(maxT) + " (" + t + ")";
     sp.x_label = "n (agents)";
     sp.y_label = fig.y_label;
@@ -364,7 +432,7 @@ void rate_blocks(const json& j, const std::string& file, std::vector<Block>& blo
     const auto& m = j.at("fisher").at("matrix");
     Block hb;
     hb.kind = Block::Kind::Heatmap;
-    hb.heatmap.name = "rate_fisher";
+    hb.heatmap.name = section.prefix + "rate_fisher";
     hb.heatmap.title = "F(theta^{T+1}) of agent 0, cell " + r.str(j.at("fisher"), "/fisher", "cell");
     hb.heatmap.x_label = "parameter s*A + a";
     hb.heatmap.y_label = "parameter s*A + a";
@@ -382,7 +450,7 @@ void rate_blocks(const json& j, const std::string& file, std::vector<Block>& blo
   }
   Block tb;
   tb.kind = Block::Kind::Table;
-  tb.table.id = "rate_fits";
+  tb.table.id = section.prefix + "rate_fits";
   tb.table.title = "Log-log slopes (95% Student-t CI over seeds) against the claimed -2/3 (a bound). Verdicts: consistent "
                    "(CI reaches -2/3, stays below 0), inconclusive (CI contains -2/3 and 0), slower than claimed (CI above "
                    "-2/3), undetermined (fewer than 2 seeds)";
@@ -543,13 +611,18 @@ ReportData load_report(const std::string& in_dir) {
     rate_blocks(parse_file(dir / "rate.json", "rate.json"), "rate.json", d.blocks);
     d.inputs.push_back("rate.json");
   }
+  if (fs::exists(dir / "rate-theorem" / "rate.json")) {
+    rate_blocks(parse_file(dir / "rate-theorem" / "rate.json", "rate-theorem/rate.json"), "rate-theorem/rate.json", d.blocks,
+                {"Rate study with the Theorem's own constants (mdnpg rate --schedule theorem)", "theorem_"});
+    d.inputs.push_back("rate-theorem/rate.json");
+  }
   if (fs::exists(dir / "check.json")) {
     check_blocks(parse_file(dir / "check.json", "check.json"), "check.json", d.blocks);
     d.inputs.push_back("check.json");
   }
   if (fs::is_directory(dir / "experiments")) load_generic_folder(dir, "experiments", "Experiments", false, d);
   if (d.inputs.empty())
-    throw ReportInputError(in_dir, "--in", in_dir, "a folder with rate.json, check.json or experiments/*.json");
+    throw ReportInputError(in_dir, "--in", in_dir, "a folder with rate.json, rate-theorem/rate.json, check.json or experiments/*.json");
   validate_blocks(in_dir, d);
   return d;
 }

@@ -108,6 +108,8 @@ with open(os.path.join(study, "check.json"), "w") as f:
 with open(os.path.join(study, "experiments", "curves.json"), "w") as f:
     json.dump({"kind": "figure", "id": hostile, "title": hostile, "x_label": "t", "y_label": "V",
                "series": [{"name": hostile, "x": [0, 1, 2], "mean": [0, 1, 2], "lo": [-1, 0, 1], "hi": [1, 2, 3]}]}, f)
+if os.path.isdir(th):  # the theorem-schedule study as DIR/rate-theorem/ (as mdnpg verify writes it)
+    shutil.copytree(th, os.path.join(study, "rate-theorem"))
 rep = os.path.join(tmp, "report")
 rc, out, err = run("report", "--in", study, "--out", rep)
 check("report exits 0", rc == 0 and "warning" not in err, err[:500])
@@ -118,6 +120,11 @@ check("report.md written", os.path.exists(os.path.join(rep, "report.md")))
 figs = sorted(os.listdir(os.path.join(rep, "figures"))) if rc == 0 else []
 check("rate and speedup figures in every format",
       all(f"{s}.{e}" in figs for s in ("rate_ring", "speedup_ring") for e in ("svg", "png", "pdf", "dat", "gp")), str(figs))
+md = read(os.path.join(rep, "report.md")) if rc == 0 else ""
+check("theorem section: own heading, figures apart from the practical ones",
+      "Theorem's own constants" in md and all(f"theorem_rate_ring.{e}" in figs for e in ("svg", "dat")), str(figs))
+check("theorem section states the count from the cells",
+      f"hold in {n_hold} of {len(threp['cells'])} cells" in md.replace("\\", ""), md[:2000])
 check("no file outside figures/ from a hostile id", all("/" not in f and "<" not in f for f in figs))
 check("PNG signature", read(os.path.join(rep, "figures", "rate_ring.png"), "rb")[:8] == b"\x89PNG\r\n\x1a\n" if rc == 0 else False)
 

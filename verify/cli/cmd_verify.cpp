@@ -1,6 +1,8 @@
 // mdnpg verify: the main job. The default verification on built-in models, then the report:
 //   1. mdnpg check --suite default       -> DIR/check.json, DIR/check.csv   (every statement of the paper)
 //   2. mdnpg rate (default study)        -> DIR/rate.json, DIR/rate.csv, DIR/cells/  (the O((nT)^-2/3) rate)
+//   2b. mdnpg rate --schedule theorem    -> DIR/rate-theorem/  (the same with the Theorem's own constants,
+//                                           W_omega = 0; mdnpg, ring, n in {1,2,4}, T in {10,100,1000}, 3 seeds)
 //   3. mdnpg experiments --size reduced  -> DIR/experiments/*.json          (the paper's experiments)
 //   4. mdnpg report --in DIR             -> DIR/report/report.html, report.md, figures/
 // Each step is the subcommand itself (same options, same files), so a step can be rerun alone;
@@ -44,12 +46,15 @@ Command make_verify_command() {
     std::vector<Step> steps = {
         {make_check_command(), {"--suite", quick ? "quick" : "default", "--seed", s, "--json", dir + "/check.json", "--csv", dir + "/check.csv"}},
         {make_rate_command(), {"--out", dir, "--root-seed", s, "--threads", th}},
+        {make_rate_command(),
+         {"--out", dir + "/rate-theorem", "--schedule", "theorem", "--algorithms", "mdnpg", "--topologies", "ring", "--agents",
+          "1,2,4", "--iterations", quick ? "10,100" : "10,100,1000", "--seeds", quick ? "2" : "3", "--root-seed", s, "--threads", th}},
         {make_experiments_command(), {"--out", dir, "--root-seed", s, "--threads", th}},
         {make_report_command(), {"--in", dir, "--out", dir + "/report"}},
     };
     if (quick) {
       steps[1].args.push_back("--quick");
-      for (const char* a : {"--seeds", "2", "--iterations", "6"}) steps[2].args.push_back(a);
+      for (const char* a : {"--seeds", "2", "--iterations", "6"}) steps[3].args.push_back(a);
     }
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
