@@ -29,10 +29,10 @@ Command make_rate_command() {
                  "B = ceil(c_B T^(1/3) / n^(2/3)); slopes with 95% Student-t CIs over seeds vs the claimed -2/3.\n"
                  "A heuristic scaling experiment, not a test of the Corollary (which needs T > 2e9 n^2)."};
     app.add_option("--out", out_dir, "output folder (cells/, rate.json, rate.csv); rerunning resumes")->required();
-    app.add_flag("--quick", quick, "the quick study (seconds): n in {1,2,4}, T in {8,32,128}, 3 seeds, mdnpg and decentralized-pg");
-    app.add_option("--algorithms", algorithms, "comma-separated: mdnpg, mdpgt, decentralized-pg (default all; --quick: mdnpg, decentralized-pg)")
+    app.add_flag("--quick", quick, "the quick study (seconds): n in {1,2,4}, T in {8,32,128}, 3 seeds, all three algorithms, ring and complete");
+    app.add_option("--algorithms", algorithms, "comma-separated: mdnpg, mdpgt, decentralized-pg (default all; --schedule theorem: mdnpg)")
         ->delimiter(',');
-    app.add_option("--topologies", topologies, "comma-separated topology names (default ring)")->delimiter(',');
+    app.add_option("--topologies", topologies, "comma-separated topology names (default ring,complete)")->delimiter(',');
     app.add_option("--agents", agents, "comma-separated n values (default 1,2,4,8)")->delimiter(',');
     app.add_option("--iterations", iterations, "comma-separated T values (default 10,32,100,316,1000,3162,10000)")->delimiter(',');
     app.add_option("--schedule", schedule,

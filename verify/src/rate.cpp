@@ -162,17 +162,17 @@ RateStudyOptions default_rate_study() {
   o.algorithms = {RateAlgorithm::Mdnpg, RateAlgorithm::Mdpgt, RateAlgorithm::DecentralizedPg};
   o.agents = {1, 2, 4, 8};
   o.iterations = {10, 32, 100, 316, 1000, 3162, 10000};  // three decades, half-decade steps
-  o.topologies = {"ring"};
+  o.topologies = {"ring", "complete"};  // rho = 1/3 (n = 4), 0.80 (n = 8) on the ring; rho = 0 on the complete graph
   o.seeds = 4;
   return o;
 }
 
 RateStudyOptions quick_rate_study() {
   RateStudyOptions o;
-  o.algorithms = {RateAlgorithm::Mdnpg, RateAlgorithm::DecentralizedPg};
+  o.algorithms = {RateAlgorithm::Mdnpg, RateAlgorithm::Mdpgt, RateAlgorithm::DecentralizedPg};
   o.agents = {1, 2, 4};
   o.iterations = {8, 32, 128};
-  o.topologies = {"ring"};
+  o.topologies = {"ring", "complete"};
   o.seeds = 3;
   return o;
 }

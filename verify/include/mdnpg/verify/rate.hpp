@@ -184,7 +184,9 @@ struct RateStudyOptions {
 };
 inline constexpr std::uint64_t kRunStream = 0x7261746573747564ULL;  // "ratestud"
 
-/// The default study (about 2-3 minutes on 2 cores) and the quick one (seconds, for tests).
+/// The default study (mdnpg, mdpgt, decentralized-pg; ring and complete; n in {1,2,4,8}; T from
+/// 10 to 10^4; 4 seeds) and the quick one (the same algorithms and topologies, n in {1,2,4},
+/// T in {8,32,128}, 3 seeds: seconds, for tests).
 RateStudyOptions default_rate_study();
 RateStudyOptions quick_rate_study();
 
