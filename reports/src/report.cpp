@@ -428,26 +428,46 @@ void rate_blocks(const json& j, const std::string& file, std::vector<Block>& blo
       blocks.push_back(s);
     }
   }
-  if (j.contains("fisher") && j.at("fisher").is_object() && j.at("fisher").contains("matrix")) {
-    const auto& m = j.at("fisher").at("matrix");
+  // The Fisher heat maps: F_0 at theta^0 (`fisher`) and at agent 0's final iterate (`fisher_final`;
+  // older files have only `fisher`, then at the final iterate). The caption states the scale.
+  const auto fisher_block = [&](const char* key, const std::string& name, const std::string& where, bool final_iterate) {
+    if (!j.contains(key) || !j.at(key).is_object() || !j.at(key).contains("matrix")) return;
+    const std::string p = std::string("/") + key;
+    const auto& m = j.at(key).at("matrix");
     Block hb;
     hb.kind = Block::Kind::Heatmap;
-    hb.heatmap.name = section.prefix + "rate_fisher";
-    hb.heatmap.title = "F(theta^{T+1}) of agent 0, cell " + r.str(j.at("fisher"), "/fisher", "cell");
+    hb.heatmap.name = section.prefix + name;
+    hb.heatmap.title = "F_0(" + where + ") of agent 0, cell " + r.str(j.at(key), p, "cell");
     hb.heatmap.x_label = "parameter s*A + a";
     hb.heatmap.y_label = "parameter s*A + a";
-    if (!m.is_array() || m.empty()) r.fail("/fisher/matrix", m, "a non-empty array of rows");
+    if (!m.is_array() || m.empty()) r.fail(p + "/matrix", m, "a non-empty array of rows");
+    double max_abs = 0;
     for (std::size_t k = 0; k < m.size(); ++k) {
-      if (!m[k].is_array() || m[k].size() != m.size()) r.fail("/fisher/matrix/" + std::to_string(k), m[k], "a square matrix");
+      if (!m[k].is_array() || m[k].size() != m.size()) r.fail(p + "/matrix/" + std::to_string(k), m[k], "a square matrix");
       std::vector<double> row;
-      for (std::size_t c = 0; c < m[k].size(); ++c) row.push_back(r.number(m[k][c], "/fisher/matrix/" + std::to_string(k) + "/" + std::to_string(c)));
+      for (std::size_t c = 0; c < m[k].size(); ++c) {
+        row.push_back(r.number(m[k][c], p + "/matrix/" + std::to_string(k) + "/" + std::to_string(c)));
+        if (std::isfinite(row.back())) max_abs = std::max(max_abs, std::abs(row.back()));
+      }
       hb.heatmap.matrix.push_back(row);
     }
-    hb.text = "The exact horizon-averaged Fisher matrix (def fim) of agent 0's model at agent 0's final iterate: block "
-              "diagonal over states (tabular softmax), small blocks where the policy is near-deterministic, which is "
-              "what the damping eps of (F + eps I)^-1 guards against.";
+    // The scale from the matrix itself (the file's max_abs is the same number, kept for readers).
+    // 1e-8: far below the O(1/A) entries of a policy with non-negligible randomness and far above
+    // rounding (~1e-16), so "nearly deterministic" is not a rounding artefact either way.
+    hb.text = "The exact horizon-averaged Fisher matrix (def fim) of agent 0's model at " + where + ": max |F_ij| = " +
+              fmt(max_abs, 3);
+    if (max_abs < 1e-8)
+      hb.text += ": the policy is nearly deterministic, F nearly singular (the damping eps of (F + eps I)^-1 is all "
+                 "that remains of the preconditioner, which is then ~(1/eps) I).";
+    else if (final_iterate)
+      hb.text += "; block diagonal over states (tabular softmax), small blocks where the policy is near-deterministic.";
+    else
+      hb.text += "; block diagonal over states (tabular softmax): one A x A block c_s (diag pi_s - pi_s pi_s^T) per state s.";
     blocks.push_back(hb);
-  }
+  };
+  const bool has_final = j.contains("fisher_final");
+  fisher_block("fisher", "rate_fisher", has_final ? "theta^0 (the uniform policy)" : "its final iterate theta^{T+1}", !has_final);
+  fisher_block("fisher_final", "rate_fisher_final", "its final iterate theta^{T+1}", true);
   Block tb;
   tb.kind = Block::Kind::Table;
   tb.table.id = section.prefix + "rate_fits";

@@ -87,6 +87,15 @@ for args, what, needle in [(["--seeds", "0"], "seeds 0", "--seeds"), (["--c-eta"
 rc, out, err = run("rate", "--quick")
 check("rate without --out: exit 2", rc == 2, err[:200])
 
+# rate.json and rate.csv: both or neither. rate.csv a folder: the rename onto it would fail after
+# rate.json was in place; the command must refuse before either is written (exit 2, naming it).
+both = os.path.join(tmp, "both")
+os.makedirs(os.path.join(both, "rate.csv"))
+rc, out, err = run("rate", "--out", both, "--quick", "--threads", "2")
+check("unwritable rate.csv: exit 2, named, and no rate.json",
+      rc == 2 and "rate.csv" in err and not os.path.exists(os.path.join(both, "rate.json"))
+      and not any(".tmp." in f for f in os.listdir(both)), f"rc={rc} err={err[:300]} files={os.listdir(both)}")
+
 # The theorem schedule: mdnpg only by default, the conditions recorded per cell and summarised.
 th = os.path.join(tmp, "theorem")
 rc, out, err = run("rate", "--out", th, "--quick", "--schedule", "theorem", "--threads", "2")

@@ -201,28 +201,41 @@ TEST(RateStudy, CellsAndFits) {
     EXPECT_LT(c.rho, 1e-12);
     EXPECT_TRUE(fs::exists(dir / "cells" / (c.cell.id() + ".json")));
   }
-  // The Fisher snapshot (first algorithm, smallest n, largest T, seed 0) is the tabular-softmax
+  // The Fisher snapshots (first algorithm, smallest n, largest T, seed 0) are the tabular-softmax
   // F = blockdiag_s c_s (diag pi_s - pi_s pi_s^T): symmetric, zero off the state blocks, rows
   // summing to 0 (pi_s sums to 1). Entries are O(1); sums of A = 3 of them carry a few eps of
   // rounding: 1e-14 absolute.
   EXPECT_EQ(res.fisher.cell.id(), "mdnpg_single_n1_T16_s0");
   const int d = o.num_states * o.num_actions;
-  ASSERT_EQ(res.fisher.matrix.size(), static_cast<std::size_t>(d));
-  double trace = 0;
-  for (int a = 0; a < d; ++a) {
-    double row = 0;
-    for (int b = 0; b < d; ++b) {
-      const double v = res.fisher.matrix[a][b];
-      row += v;
-      EXPECT_EQ(v, res.fisher.matrix[b][a]);
-      if (a / o.num_actions != b / o.num_actions) {
-        EXPECT_EQ(v, 0.0) << a << "," << b;
+  for (const auto* M : {&res.fisher.matrix, &res.fisher.matrix_final}) {
+    ASSERT_EQ(M->size(), static_cast<std::size_t>(d));
+    double trace = 0, max_abs = 0;
+    for (int a = 0; a < d; ++a) {
+      double row = 0;
+      for (int b = 0; b < d; ++b) {
+        const double v = (*M)[a][b];
+        row += v;
+        max_abs = std::max(max_abs, std::abs(v));
+        EXPECT_EQ(v, (*M)[b][a]);
+        if (a / o.num_actions != b / o.num_actions) {
+          EXPECT_EQ(v, 0.0) << a << "," << b;
+        }
       }
+      EXPECT_NEAR(row, 0.0, 1e-14);
+      trace += (*M)[a][a];
     }
-    EXPECT_NEAR(row, 0.0, 1e-14);
-    trace += res.fisher.matrix[a][a];
+    EXPECT_GT(trace, 0.0);
+    EXPECT_EQ(max_abs, M == &res.fisher.matrix ? res.fisher.max_abs : res.fisher.max_abs_final);
   }
-  EXPECT_GT(trace, 0.0);
+  // At theta^0 = 0 the policy is uniform: the diagonal of block s is c_s (1/A)(1 - 1/A), the
+  // off-diagonal -c_s/A^2 (c_s the averaged visitation of s), so F(theta^0) differs from the
+  // final matrix of a learning run (negative control: the two snapshots are not the same).
+  for (int s0 = 0; s0 < o.num_states; ++s0) {
+    const double diag = res.fisher.matrix[s0 * 3][s0 * 3], off = res.fisher.matrix[s0 * 3][s0 * 3 + 1];
+    EXPECT_NEAR(off, -diag / 2, 1e-15) << s0;  // -c/9 = -(c * 2/9)/2 for A = 3
+    EXPECT_NEAR(res.fisher.matrix[s0 * 3 + 1][s0 * 3 + 1], diag, 1e-15);
+  }
+  EXPECT_NE(res.fisher.matrix, res.fisher.matrix_final);
   // Per algorithm: one nT fit, a T fit per n, an n fit per T.
   EXPECT_EQ(res.fits.size(), 2u * (1 + 2 + 2));
   for (const auto& f : res.fits) {
@@ -261,6 +274,41 @@ TEST(RateStudy, ResumeAfterInterruptionGivesIdenticalBytes) {
   const auto re = run_rate_study(other, dir.string());
   EXPECT_EQ(re.cells_from_disk, 0);
   EXPECT_EQ(re.cells_recomputed_invalid, 16);
+  fs::remove_all(dir);
+}
+
+TEST(RateStudy, ACellOfAnotherCodeVersionIsRecomputed) {
+  const auto o = tiny();
+  const auto dir = fresh_dir("version");
+  const auto full = run_rate_study(o, dir.string());
+  const std::string expected = to_json(o, full).dump(1) + to_csv(full);
+  const auto cells = enumerate_cells(o);
+  // Rewrite two cell files as if written by other code: another format version, another mdnpg
+  // version; their results are otherwise untouched (a stale cell would be read back silently).
+  const auto edit = [&](const RateCell& c, const char* key, const nlohmann::json& value) {
+    const auto p = dir / "cells" / (c.id() + ".json");
+    auto j = nlohmann::json::parse(slurp(p));
+    ASSERT_EQ(j.at("code"), cell_code_version());
+    j["code"][key] = value;
+    j["result"]["measured"] = 12345.0;  // what a stale cell would contribute if it were read back
+    std::ofstream(p, std::ios::trunc) << j.dump(1);
+  };
+  edit(cells[2], "cell_format", kCellFormatVersion - 1);
+  edit(cells[7], "mdnpg", "0.0.0-other");
+  const auto resumed = run_rate_study(o, dir.string());
+  EXPECT_EQ(resumed.cells_recomputed_invalid, 2);
+  EXPECT_EQ(resumed.cells_from_disk, 16 - 2);
+  EXPECT_EQ(to_json(o, resumed).dump(1) + to_csv(resumed), expected);
+  // Negative control: the same edit of the result with the current version is read back as is.
+  {
+    const auto p = dir / "cells" / (cells[2].id() + ".json");
+    auto j = nlohmann::json::parse(slurp(p));
+    j["result"]["measured"] = 12345.0;
+    std::ofstream(p, std::ios::trunc) << j.dump(1);
+  }
+  const auto again = run_rate_study(o, dir.string());
+  EXPECT_EQ(again.cells_recomputed_invalid, 0);
+  EXPECT_EQ(again.cells[2].measured, 12345.0);
   fs::remove_all(dir);
 }
 

@@ -89,8 +89,9 @@ Command make_rate_command() {
       err << "mdnpg rate: " << res.cells_recomputed_invalid
           << " cell files were unreadable or from another study and were recomputed\n";
     const std::filesystem::path dir(out_dir);
-    write_file_atomically((dir / "rate.json").string(), verify::to_json(o, res).dump(1) + "\n");
-    write_file_atomically((dir / "rate.csv").string(), verify::to_csv(res));
+    // Both or neither (an unwritable rate.csv must not leave a new rate.json beside an old rate.csv).
+    verify::write_files_atomically({{(dir / "rate.json").string(), verify::to_json(o, res).dump(1) + "\n"},
+                                    {(dir / "rate.csv").string(), verify::to_csv(res)}});
     out << "# mdnpg rate: " << res.cells.size() << " cells (" << res.cells_from_disk << " read back), " << res.fits.size()
         << " fits; claimed exponent -2/3 as a bound (consistent: CI reaches <= -2/3 and stays < 0; inconclusive: CI "
            "contains both -2/3 and 0; slower than claimed: CI above -2/3)\n";

@@ -29,6 +29,7 @@
 #include "mdnpg/tabular/exact.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/random.hpp"
+#include "mdnpg/verify/version.hpp"
 
 namespace mdnpg::verify {
 namespace fs = std::filesystem;
@@ -400,14 +401,22 @@ CellResult run_cell_impl(const RateStudyOptions& o, const RateCell& cell, Fisher
   r.final_grad_norm2 = res.records.back().grad_norm2_avg;
   r.final_value = res.records.back().value_at_mean;
   if (fisher != nullptr) {
-    const Eigen::VectorXd th = res.theta_final.col(0);
-    const tabular::SoftmaxPolicy<double> policy(models.parametrization, std::vector<double>(th.data(), th.data() + th.size()));
-    const auto F = tabular::fisher_information_horizon_averaged(models.mdps[0], policy).to_dense();
-    const auto d = static_cast<std::size_t>(th.size());
     fisher->cell = cell;
-    fisher->matrix.assign(d, std::vector<double>(d));
-    for (std::size_t a = 0; a < d; ++a)
-      for (std::size_t b = 0; b < d; ++b) fisher->matrix[a][b] = F[a * d + b];
+    const auto dense = [&](const std::vector<double>& th, std::vector<std::vector<double>>* out, double* max_abs) {
+      const tabular::SoftmaxPolicy<double> policy(models.parametrization, th);
+      const auto F = tabular::fisher_information_horizon_averaged(models.mdps[0], policy).to_dense();
+      const auto d = th.size();
+      out->assign(d, std::vector<double>(d));
+      *max_abs = 0;
+      for (std::size_t a = 0; a < d; ++a)
+        for (std::size_t b = 0; b < d; ++b) {
+          (*out)[a][b] = F[a * d + b];
+          *max_abs = std::max(*max_abs, std::abs(F[a * d + b]));
+        }
+    };
+    dense(theta0, &fisher->matrix, &fisher->max_abs);
+    const Eigen::VectorXd th = res.theta_final.col(0);
+    dense(std::vector<double>(th.data(), th.data() + th.size()), &fisher->matrix_final, &fisher->max_abs_final);
   }
   return r;
 }
@@ -432,6 +441,8 @@ json study_fingerprint(const RateStudyOptions& o) {
           {"damping", o.damping}, {"entropy_weight", o.entropy_weight}, {"schedule_kind", to_string(o.schedule)},
           {"model", o.same_model ? "garnet, every agent seed derive_seed(root_seed, 0)" : "garnet, agent i seed derive_seed(root_seed, i)"}};
 }
+
+json cell_code_version() { return {{"cell_format", kCellFormatVersion}, {"mdnpg", version()}}; }
 
 json to_json(const CellResult& r) {
   json j = cell_key(r.cell);
@@ -527,6 +538,15 @@ void write_files_atomically(const std::vector<std::pair<std::string, std::string
       throw InvalidInput(path, "output file", "", path, "writable to the end (disk full?)");
     }
   }
+  // rename() onto a folder fails (EISDIR) after earlier outputs were renamed into place: refuse
+  // before renaming any of them.
+  for (const auto& [path, text] : files) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) {
+      cleanup();
+      throw InvalidInput(path, "output file", "", path, "a file path (it is a folder)");
+    }
+  }
   for (std::size_t k = 0; k < files.size(); ++k)
     if (std::rename(tmps[k].c_str(), files[k].first.c_str()) != 0) {
       cleanup();
@@ -543,7 +563,7 @@ std::optional<CellResult> read_cell(const std::string& path, const json& fingerp
   if (!f) return std::nullopt;
   try {
     const json j = json::parse(f);
-    if (j.at("study") != fingerprint || j.at("cell") != cell_key(cell)) {
+    if (!j.contains("code") || j.at("code") != cell_code_version() || j.at("study") != fingerprint || j.at("cell") != cell_key(cell)) {
       *invalid = true;
       return std::nullopt;
     }
@@ -599,7 +619,7 @@ RateStudyResult run_rate_study(const RateStudyOptions& o, const std::string& out
         const bool from_disk = r.has_value();
         if (!r) {
           r = run_cell(o, cell);
-          const json j = {{"study", fp}, {"cell", cell_key(cell)}, {"result", to_json(*r)}};
+          const json j = {{"code", cell_code_version()}, {"study", fp}, {"cell", cell_key(cell)}, {"result", to_json(*r)}};
           write_file_atomically(path, j.dump(1) + "\n");
         }
         results[order[k]] = *r;
@@ -723,7 +743,10 @@ json to_json(const RateStudyOptions& o, const RateStudyResult& r) {
     j["theorem"] = {{"W_omega", kTheoremWOmega}, {"cells", r.cells.size()}, {"conditions_hold", hold},
                     {"T_at_least_corollary_T_min", T_ok}, {"summary", theorem_summary(r.cells)}};
   }
-  j["fisher"] = {{"cell", r.fisher.cell.id()}, {"matrix", r.fisher.matrix}};
+  j["fisher"] = {{"cell", r.fisher.cell.id()}, {"at", "theta^0 = 0 of agent 0 (uniform policy)"}, {"matrix", r.fisher.matrix},
+                 {"max_abs", number(r.fisher.max_abs)}};
+  j["fisher_final"] = {{"cell", r.fisher.cell.id()}, {"at", "theta_0^{T+1}, agent 0's final iterate"},
+                       {"matrix", r.fisher.matrix_final}, {"max_abs", number(r.fisher.max_abs_final)}};
   for (const auto& f : r.fits)
     j["fits"].push_back({{"algorithm", to_string(f.algorithm)}, {"topology", f.topology}, {"kind", f.kind},
                          {"fixed", f.fixed}, {"points", f.points}, {"seeds", f.estimate.seeds},

@@ -242,11 +242,16 @@ struct RateFit {
 };
 std::vector<RateFit> fit_rates(const RateStudyOptions& o, const std::vector<CellResult>& cells);
 
-/// The exact horizon-averaged Fisher matrix F_0(theta_0^{T+1}) (`def fim`, dense d x d, index
-/// s*A + a) of agent 0's model at agent 0's final iterate of `cell` (the cell is rerun).
+/// The exact horizon-averaged Fisher matrix F_0 (`def fim`, dense d x d, index s*A + a) of agent
+/// 0's model, at agent 0's theta^0 (theta = 0: the uniform policy, where the block structure by
+/// state is visible) and at agent 0's final iterate theta_0^{T+1} of `cell` (the cell is rerun),
+/// where long runs make the policy nearly deterministic and F nearly 0 (entries ~1e-15).
 struct FisherSnapshot {
   RateCell cell;
-  std::vector<std::vector<double>> matrix;
+  std::vector<std::vector<double>> matrix;        ///< F_0(theta^0)
+  double max_abs = 0;                             ///< max |F_ij| of matrix
+  std::vector<std::vector<double>> matrix_final;  ///< F_0(theta_0^{T+1})
+  double max_abs_final = 0;                       ///< max |F_ij| of matrix_final
 };
 FisherSnapshot fisher_at_end(const RateStudyOptions& o, const RateCell& cell);
 
@@ -270,10 +275,16 @@ RateStudyResult run_rate_study(const RateStudyOptions& o, const std::string& out
 
 /// The fields that determine every cell's result (root seed, constants, model sizes, ...).
 nlohmann::json study_fingerprint(const RateStudyOptions& o);
+/// The version of what a cell file means: bump it when a cell's computation or fields change, so
+/// that a sweep resumed after the change does not mix old cells with new ones.
+inline constexpr int kCellFormatVersion = 2;  // 2: theorem schedule, schedule_kind in the fingerprint
+/// {"cell_format": kCellFormatVersion, "mdnpg": verify::version()}: stored in every cell file; a
+/// cell file with another value is recomputed and counted in cells_recomputed_invalid.
+nlohmann::json cell_code_version();
 nlohmann::json to_json(const CellResult& r);
 CellResult cell_from_json(const nlohmann::json& j);  ///< throws on a malformed cell
 /// rate.json: {"kind":"rate-study","claimed_exponent","study":{...},"cells":[...],"fits":[...],
-/// "fisher":{"cell","matrix"}}.
+/// "fisher":{"cell","at","matrix","max_abs"} (at theta^0), "fisher_final":{...} (at theta_0^{T+1})}.
 nlohmann::json to_json(const RateStudyOptions& o, const RateStudyResult& r);
 /// rate.csv: one row per cell.
 std::string to_csv(const RateStudyResult& r);
@@ -281,8 +292,9 @@ std::string to_csv(const RateStudyResult& r);
 /// Writes `text` to `path` atomically (temporary file in the same folder, then rename).
 /// Throws InvalidInput naming the path on failure.
 void write_file_atomically(const std::string& path, const std::string& text);
-/// Several outputs of one command: all are written to temporaries first, then renamed, so a path
-/// that cannot be written leaves none of them (no partial output).
+/// Several outputs of one command: all are written to temporaries first, every target is checked
+/// to be renamable onto (not a folder), then all are renamed, so a path that cannot be written
+/// leaves none of them (no partial output).
 void write_files_atomically(const std::vector<std::pair<std::string, std::string>>& files);
 
 }  // namespace mdnpg::verify
