@@ -459,10 +459,9 @@ void rate_blocks(const json& j, const std::string& file, std::vector<Block>& blo
     if (max_abs < 1e-8)
       hb.text += ": the policy is nearly deterministic, F nearly singular (the damping eps of (F + eps I)^-1 is all "
                  "that remains of the preconditioner, which is then ~(1/eps) I).";
-    else if (final_iterate)
-      hb.text += "; block diagonal over states (tabular softmax), small blocks where the policy is near-deterministic.";
     else
-      hb.text += "; block diagonal over states (tabular softmax): one A x A block c_s (diag pi_s - pi_s pi_s^T) per state s.";
+      hb.text += "; block diagonal over states (tabular softmax): one A x A block c_s (diag pi_s - pi_s pi_s^T) per state s" +
+                 std::string(final_iterate ? "." : ", pi_s uniform.");
     blocks.push_back(hb);
   };
   const bool has_final = j.contains("fisher_final");
