@@ -30,6 +30,9 @@ rate = json.loads(read(os.path.join(study, "rate.json")))
 check("one printed line per fit", len(fit_lines) == len(rate["fits"]) > 0, out[:500])
 check("every fit has a verdict", all(f["verdict"] in ("consistent", "inconclusive", "slower than claimed") for f in rate["fits"]),
       str([f["verdict"] for f in rate["fits"]]))
+check("quick study: all three algorithms on ring and complete",
+      {c["algorithm"] for c in rate["cells"]} == {"mdnpg", "mdpgt", "decentralized-pg"}
+      and {c["topology"] for c in rate["cells"]} == {"single", "ring", "complete"}, str(rate["study"]))
 check("cells recorded", len(rate["cells"]) == len(read(os.path.join(study, "rate.csv")).splitlines()) - 1)
 check("not a terminal: no progress display", "\r" not in err, repr(err[:200]))
 first_json = read(os.path.join(study, "rate.json"), "rb")
@@ -128,7 +131,7 @@ check("report.html escapes hostile strings", "<script" not in html and "&lt;/scr
 check("report.md written", os.path.exists(os.path.join(rep, "report.md")))
 figs = sorted(os.listdir(os.path.join(rep, "figures"))) if rc == 0 else []
 check("rate and speedup figures in every format",
-      all(f"{s}.{e}" in figs for s in ("rate_ring", "speedup_ring") for e in ("svg", "png", "pdf", "dat", "gp")), str(figs))
+      all(f"{s}.{e}" in figs for s in ("rate_ring", "speedup_ring", "rate_complete", "speedup_complete") for e in ("svg", "png", "pdf", "dat", "gp")), str(figs))
 md = read(os.path.join(rep, "report.md")) if rc == 0 else ""
 check("theorem section: own heading, figures apart from the practical ones",
       "Theorem's own constants" in md and all(f"theorem_rate_ring.{e}" in figs for e in ("svg", "dat")), str(figs))
