@@ -28,8 +28,11 @@ check("rate.json and rate.csv written", all(os.path.exists(os.path.join(study, f
 fit_lines = [l for l in out.splitlines() if " slope in " in l]
 rate = json.loads(read(os.path.join(study, "rate.json")))
 check("one printed line per fit", len(fit_lines) == len(rate["fits"]) > 0, out[:500])
-check("every fit has a verdict", all(f["verdict"] in ("consistent", "slower than claimed") for f in rate["fits"]),
+check("every fit has a verdict", all(f["verdict"] in ("consistent", "inconclusive", "slower than claimed") for f in rate["fits"]),
       str([f["verdict"] for f in rate["fits"]]))
+check("quick study: all three algorithms on ring and complete",
+      {c["algorithm"] for c in rate["cells"]} == {"mdnpg", "mdpgt", "decentralized-pg"}
+      and {c["topology"] for c in rate["cells"]} == {"single", "ring", "complete"}, str(rate["study"]))
 check("cells recorded", len(rate["cells"]) == len(read(os.path.join(study, "rate.csv")).splitlines()) - 1)
 check("not a terminal: no progress display", "\r" not in err, repr(err[:200]))
 first_json = read(os.path.join(study, "rate.json"), "rb")
@@ -77,12 +80,36 @@ for args, what, needle in [(["--seeds", "0"], "seeds 0", "--seeds"), (["--c-eta"
                            (["--agents", "0,2"], "n = 0", "--agents"),
                            (["--topologies", "hypercube", "--agents", "3"], "hypercube on 3", "--topologies"),
                            (["--iterations", "10,10"], "repeated T", "--iterations"),
-                           (["--c-b", "nan"], "c_B nan", "--c-b")]:
+                           (["--c-b", "nan"], "c_B nan", "--c-b"),
+                           (["--schedule", "nosuch"], "unknown schedule", "--schedule"),
+                           (["--schedule", "theorem", "--algorithms", "mdnpg,mdpgt"], "mdpgt with the theorem schedule",
+                            "--algorithms")]:
     bad = os.path.join(tmp, "bad")
     rc, out, err = run("rate", "--out", bad, "--quick", *args)
     check(f"rate exit 2: {what}", rc == 2 and needle in err and not os.path.exists(bad), f"rc={rc} err={err[:300]}")
 rc, out, err = run("rate", "--quick")
 check("rate without --out: exit 2", rc == 2, err[:200])
+
+# rate.json and rate.csv: both or neither. rate.csv a folder: the rename onto it would fail after
+# rate.json was in place; the command must refuse before either is written (exit 2, naming it).
+both = os.path.join(tmp, "both")
+os.makedirs(os.path.join(both, "rate.csv"))
+rc, out, err = run("rate", "--out", both, "--quick", "--threads", "2")
+check("unwritable rate.csv: exit 2, named, and no rate.json",
+      rc == 2 and "rate.csv" in err and not os.path.exists(os.path.join(both, "rate.json"))
+      and not any(".tmp." in f for f in os.listdir(both)), f"rc={rc} err={err[:300]} files={os.listdir(both)}")
+
+# The theorem schedule: mdnpg only by default, the conditions recorded per cell and summarised.
+th = os.path.join(tmp, "theorem")
+rc, out, err = run("rate", "--out", th, "--quick", "--schedule", "theorem", "--threads", "2")
+check("theorem schedule exits 0", rc == 0, err[:500])
+threp = json.loads(read(os.path.join(th, "rate.json"))) if rc == 0 else {"cells": [], "theorem": {}}
+check("theorem schedule: mdnpg only", {c["algorithm"] for c in threp["cells"]} == {"mdnpg"}, str(threp["cells"][:1]))
+check("theorem schedule: conditions per cell", all("theorem" in c and "eta_max" in c["theorem"] for c in threp["cells"]))
+n_hold = sum(c["theorem"]["conditions_hold"] for c in threp["cells"])
+check("theorem schedule: summary printed and recorded",
+      f"the Theorem's conditions hold in {n_hold} of {len(threp['cells'])} cells" in out
+      and threp["theorem"].get("conditions_hold") == n_hold, out[-400:])
 
 # The report: rate.json + a check.json and a generic figure with a hostile name.
 hostile = "</script><script>alert(1)</script>\"; system(\"rm\")"
@@ -93,6 +120,8 @@ with open(os.path.join(study, "check.json"), "w") as f:
 with open(os.path.join(study, "experiments", "curves.json"), "w") as f:
     json.dump({"kind": "figure", "id": hostile, "title": hostile, "x_label": "t", "y_label": "V",
                "series": [{"name": hostile, "x": [0, 1, 2], "mean": [0, 1, 2], "lo": [-1, 0, 1], "hi": [1, 2, 3]}]}, f)
+if os.path.isdir(th):  # the theorem-schedule study as DIR/rate-theorem/ (as mdnpg verify writes it)
+    shutil.copytree(th, os.path.join(study, "rate-theorem"))
 rep = os.path.join(tmp, "report")
 rc, out, err = run("report", "--in", study, "--out", rep)
 check("report exits 0", rc == 0 and "warning" not in err, err[:500])
@@ -102,7 +131,12 @@ check("report.html escapes hostile strings", "<script" not in html and "&lt;/scr
 check("report.md written", os.path.exists(os.path.join(rep, "report.md")))
 figs = sorted(os.listdir(os.path.join(rep, "figures"))) if rc == 0 else []
 check("rate and speedup figures in every format",
-      all(f"{s}.{e}" in figs for s in ("rate_ring", "speedup_ring") for e in ("svg", "png", "pdf", "dat", "gp")), str(figs))
+      all(f"{s}.{e}" in figs for s in ("rate_ring", "speedup_ring", "rate_complete", "speedup_complete") for e in ("svg", "png", "pdf", "dat", "gp")), str(figs))
+md = read(os.path.join(rep, "report.md")) if rc == 0 else ""
+check("theorem section: own heading, figures apart from the practical ones",
+      "Theorem's own constants" in md and all(f"theorem_rate_ring.{e}" in figs for e in ("svg", "dat")), str(figs))
+check("theorem section states the count from the cells",
+      f"hold in {n_hold} of {len(threp['cells'])} cells" in md.replace("\\", ""), md[:2000])
 check("no file outside figures/ from a hostile id", all("/" not in f and "<" not in f for f in figs))
 check("PNG signature", read(os.path.join(rep, "figures", "rate_ring.png"), "rb")[:8] == b"\x89PNG\r\n\x1a\n" if rc == 0 else False)
 
