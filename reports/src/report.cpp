@@ -679,23 +679,36 @@ namespace {
 /// rate_blocks / check_blocks (so field access cannot fail here): the rate slopes in nT with
 /// their verdicts, the claims of the paper that fail (linked to their witnesses) and by how much
 /// the vacuous ones are vacuous.
-std::vector<Block> overview_blocks(const json* rate, const json* check) {
+std::vector<Block> overview_blocks(const json* rate, const json* rate_theorem, const json* check) {
   std::vector<Block> out;
   out.push_back(heading("Summary"));
-  if (rate != nullptr) {
-    Block tb;
-    tb.kind = Block::Kind::Table;
-    tb.table.id = "overview_rate";
-    tb.table.title = "Rate study: the slope of E||grad V(theta_out)||^2 in nT (claimed: -2/3 or steeper)";
-    tb.table.columns = {"algorithm", "topology", "slope", "95% CI", "verdict"};
-    for (const auto& f : rate->at("fits")) {
+  Block tb;
+  tb.kind = Block::Kind::Table;
+  tb.table.id = "overview_rate";
+  tb.table.title = "Rate studies: the slope of E||grad V(theta_out)||^2 in nT (claimed: -2/3 or steeper)";
+  tb.table.columns = {"schedule", "algorithm", "topology", "slope", "95% CI", "verdict"};
+  bool n_slopes_mix_objective = false;
+  for (const auto& [study, schedule] : {std::pair{rate, "Corollary, practical constants"}, std::pair{rate_theorem, "Corollary, the Theorem's constants"}}) {
+    if (study == nullptr) continue;
+    const auto& st = study->at("study");
+    const bool same_model = st.contains("same_model") && st.at("same_model").is_boolean() && st.at("same_model").get<bool>();
+    for (const auto& f : study->at("fits")) {
+      if (f.at("kind") == "n" && !same_model) n_slopes_mix_objective = true;
       if (f.at("kind") != "nT") continue;
       auto num = [&](const char* k) { return f.at(k).is_number() ? f.at(k).get<double>() : kNaN; };
-      tb.table.rows.push_back({f.at("algorithm").get<std::string>(), f.at("topology").get<std::string>(), fmt(num("slope")),
+      tb.table.rows.push_back({schedule, f.at("algorithm").get<std::string>(), f.at("topology").get<std::string>(), fmt(num("slope")),
                                "[" + fmt(num("ci_low")) + ", " + fmt(num("ci_high")) + "]", f.at("verdict").get<std::string>()});
     }
-    if (!tb.table.rows.empty()) out.push_back(tb);
   }
+  if (!tb.table.rows.empty()) out.push_back(tb);
+  if (rate_theorem != nullptr && rate_theorem->contains("theorem") && rate_theorem->at("theorem").is_object() &&
+      rate_theorem->at("theorem").contains("summary") && rate_theorem->at("theorem").at("summary").is_string())
+    out.push_back(paragraph("With the Theorem's own constants: " + rate_theorem->at("theorem").at("summary").get<std::string>() + "."));
+  if (n_slopes_mix_objective)
+    out.push_back(paragraph(
+        "Slopes in n (tables below) are measured on multi-task models whose averaged objective V = (1/n) sum_i V_i changes with n: "
+        "for independent tasks ||grad V(theta^0)||^2 itself falls like 1/n, so a slope in n near -1 is mostly the objective, not a "
+        "speedup of the algorithm (mdnpg rate --same-model isolates the speedup)."));
   if (check != nullptr) {
     const auto& st = check->at("statements");
     Block fails, vacuous;
@@ -736,14 +749,15 @@ ReportData load_report(const std::string& in_dir) {
   d.in_dir = in_dir;
   if (!fs::is_directory(in_dir)) throw ReportInputError(in_dir, "--in", in_dir, "an existing folder");
   const fs::path dir(in_dir);
-  json rate, check;
+  json rate, rate_theorem, check;
   if (fs::exists(dir / "rate.json")) {
     rate = parse_file(dir / "rate.json", "rate.json");
     rate_blocks(rate, "rate.json", d.blocks);
     d.inputs.push_back("rate.json");
   }
   if (fs::exists(dir / "rate-theorem" / "rate.json")) {
-    rate_blocks(parse_file(dir / "rate-theorem" / "rate.json", "rate-theorem/rate.json"), "rate-theorem/rate.json", d.blocks,
+    rate_theorem = parse_file(dir / "rate-theorem" / "rate.json", "rate-theorem/rate.json");
+    rate_blocks(rate_theorem, "rate-theorem/rate.json", d.blocks,
                 {"Rate study with the Theorem's own constants (mdnpg rate --schedule theorem)", "theorem_"});
     d.inputs.push_back("rate-theorem/rate.json");
   }
@@ -752,8 +766,9 @@ ReportData load_report(const std::string& in_dir) {
     check_blocks(check, "check.json", d.blocks);
     d.inputs.push_back("check.json");
   }
-  if (!rate.is_null() || !check.is_null()) {
-    auto ov = overview_blocks(rate.is_null() ? nullptr : &rate, check.is_null() ? nullptr : &check);
+  if (!rate.is_null() || !rate_theorem.is_null() || !check.is_null()) {
+    auto ov = overview_blocks(rate.is_null() ? nullptr : &rate, rate_theorem.is_null() ? nullptr : &rate_theorem,
+                              check.is_null() ? nullptr : &check);
     d.blocks.insert(d.blocks.begin(), ov.begin(), ov.end());
   }
   if (fs::is_directory(dir / "experiments")) load_generic_folder(dir, "experiments", "Experiments", false, d);

@@ -439,7 +439,8 @@ json study_fingerprint(const RateStudyOptions& o) {
           {"c_batch", o.constants.c_batch}, {"weights", o.weights}, {"num_states", o.num_states},
           {"num_actions", o.num_actions}, {"branching", o.branching}, {"horizon", o.horizon}, {"gamma", o.gamma},
           {"damping", o.damping}, {"entropy_weight", o.entropy_weight}, {"schedule_kind", to_string(o.schedule)},
-          {"model", o.same_model ? "garnet, every agent seed derive_seed(root_seed, 0)" : "garnet, agent i seed derive_seed(root_seed, i)"}};
+          {"model", o.same_model ? "garnet, every agent seed derive_seed(root_seed, 0)" : "garnet, agent i seed derive_seed(root_seed, i)"},
+          {"same_model", o.same_model}};
 }
 
 json cell_code_version() { return {{"cell_format", kCellFormatVersion}, {"mdnpg", version()}}; }
