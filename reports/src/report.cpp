@@ -518,6 +518,10 @@ std::string witness_text(const Reader& r, const json& s, const std::string& p, c
   return os.str();
 }
 
+/// The in-report anchor of statement k (0-based) of check.json: generated from the index, never
+/// from the file, so it needs no escaping. The checks table and the summary both link to it.
+std::string witness_anchor(std::size_t k) { return "witness-" + std::to_string(k + 1); }
+
 void check_blocks(const json& j, const std::string& file, std::vector<Block>& blocks) {
   const Reader r{file};
   const auto& st = r.at(j, "", "statements");
@@ -542,8 +546,7 @@ void check_blocks(const json& j, const std::string& file, std::vector<Block>& bl
     const std::string role = s.contains("role") ? r.str(s, p, "role") : "claim";
     ++counts[role][verdict];
     const double ratio = s.contains("worst_ratio") ? r.number(s.at("worst_ratio"), p + "/worst_ratio") : kNaN;
-    // The anchor is generated from the row index (never from the file), so it needs no escaping.
-    const std::string anchor = "witness-" + std::to_string(k + 1);
+    const std::string anchor = witness_anchor(k);
     tb.table.rows.push_back({label, role, r.str(s, p, "kind", false), verdict, fmt(ratio), s.contains("error") ? "error" : "witness",
                              r.str(s, p, "reference", false)});
     tb.table.link_targets.push_back(anchor);
@@ -727,7 +730,7 @@ std::vector<Block> overview_blocks(const json* rate, const json* rate_theorem, c
       if (role != "claim") continue;
       auto text = [&](const char* key) { return s.contains(key) && s.at(key).is_string() ? s.at(key).get<std::string>() : std::string(); };
       const double ratio = s.contains("worst_ratio") && s.at("worst_ratio").is_number() ? s.at("worst_ratio").get<double>() : kNaN;
-      const std::string anchor = "witness-" + std::to_string(k + 1);  // check_blocks' anchors
+      const std::string anchor = witness_anchor(k);
       const std::string verdict = text("verdict");
       if (verdict == "fails") {
         fails.table.rows.push_back({text("label"), text("kind"), fmt(ratio), "witness", text("reference")});

@@ -684,10 +684,12 @@ struct ExperimentRunner::Impl {
       json a = {{"name", f}, {"x", json::array()}, {"mean", json::array()}};
       json b = a;
       for (int n : ns) {
-        if ((f == "grid" && std::lround(std::sqrt(n)) * std::lround(std::sqrt(n)) != n) || (f == "hypercube" && (n & (n - 1)) != 0) ||
-            (f == "ring" && n < 3) || (f == "grid" && n < 4))
-          continue;  // sizes the family does not have (graph::make_topology rejects them)
-        const auto topo = graph::make_topology(graph::TopologySpec{.name = f, .num_agents = n});
+        graph::Topology topo;
+        try {
+          topo = graph::make_topology(graph::TopologySpec{.name = f, .num_agents = n});
+        } catch (const InvalidInput&) {
+          continue;  // a size the family does not have (ring n < 3, grid not a square, hypercube not 2^d): its rule, not ours
+        }
         const auto sp = graph::spectral_analysis(graph::mixing_matrix(topo.graph, scheme));
         a["x"].push_back(n);
         a["mean"].push_back(sp.rho.value);
