@@ -6,6 +6,6 @@ file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(t ${CLI_TESTS})
   get_filename_component(name ${t} NAME_WE)
   add_test(NAME cli.${name}
-           COMMAND ${Python3_EXECUTABLE} ${t} $<TARGET_FILE:mdnpg> ${PROJECT_SOURCE_DIR}/../shared/data/reference)
+           COMMAND ${Python3_EXECUTABLE} ${t} $<TARGET_FILE:mdnpg> ${PROJECT_SOURCE_DIR}/tests/data/reference)
   set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 600)
 endforeach()
