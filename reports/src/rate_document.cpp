@@ -141,6 +141,7 @@ RateCellRecord cell_from_json(const Reader& r, const json& j, const std::string&
   c.final_grad_norm2 = r.number_at(j, p, "final_grad_norm2");
   c.final_value = r.number_at(j, p, "final_value");
   if (j.contains("theorem")) c.theorem = conditions_from_json(r, j.at("theorem"), p + "/theorem");
+  if (j.contains("diverged")) c.diverged = r.str(j, p, "diverged");
   return c;
 }
 
@@ -219,6 +220,7 @@ json to_json(const RateCellRecord& c) {
             {"final_grad_norm2", number(c.final_grad_norm2)},
             {"final_value", number(c.final_value)}};
   if (c.theorem) j["theorem"] = to_json(*c.theorem);
+  if (c.diverged) j["diverged"] = *c.diverged;
   return j;
 }
 

@@ -274,6 +274,21 @@ void rate_blocks(const RateDocument& doc, const RateSection& section, std::vecto
   blocks.push_back(heading(section.heading));
   if (std::any_of(doc.cells.begin(), doc.cells.end(), [](const RateCellRecord& c) { return c.theorem.has_value(); }))
     blocks.push_back(paragraph(theorem_section_text(doc.cells)));
+  std::string diverged;
+  int count = 0;
+  for (const auto& c : doc.cells)
+    if (c.diverged) {
+      if (count++ < 5)
+        diverged += (count > 1 ? "; " : "") + c.algorithm + ", " + c.topology + ", n = " + std::to_string(c.agents) +
+                    ", T = " + std::to_string(c.iterations) + ", seed " + std::to_string(c.seed_index) + ": " +
+                    *c.diverged;
+    }
+  if (count > 0)
+    blocks.push_back(paragraph("Runs that diverged (" + std::to_string(count) + " of " +
+                               std::to_string(doc.cells.size()) +
+                               " cells; no measured value, the fits using them "
+                               "are undetermined): " +
+                               diverged + (count > 5 ? "; ..." : "") + "."));
   blocks.push_back(
       paragraph("Measured quantity: " + doc.study.measured + ". Schedule: " + doc.study.schedule +
                 ". Points: geometric mean over seeds with the 95% Student-t interval of the mean log; lines: the "

@@ -45,6 +45,23 @@ RewardRange TabularMdp::reward_range() const {
   return rr;
 }
 
+namespace {
+/// Every value, gradient and estimate of the exact layer and of the estimators is bounded by
+/// 2 H^2 max|r| (a REINFORCE estimate: H scores of norm <= 2 times returns of size <= H max|r|),
+/// and the records square them (||grad V||^2, ||v - grad V||^2): a model for which the square of
+/// that bound overflows cannot have its quantities represented.
+void check_representable(const std::string& source, int horizon, const std::vector<double>& rewards) {
+  double rmax = 0;
+  for (double r : rewards) rmax = std::max(rmax, std::abs(r));
+  const double bound = 2.0 * static_cast<double>(horizon) * static_cast<double>(horizon) * rmax;
+  if (!std::isfinite(bound * bound))
+    throw InvalidInput(source, "rewards", "",
+                       "max |r| = " + format_value(rmax) + " with H = " + std::to_string(horizon),
+                       "(2 H^2 max|r|)^2 finite (the squared bound on returns and gradient estimates must be "
+                       "representable)");
+}
+}  // namespace
+
 TabularMdp TabularMdp::with_rewards(std::vector<double> entry_rewards, std::string name,
                                     const std::string& source) const {
   if (entry_rewards.size() != dyn_->next.size())
@@ -54,6 +71,7 @@ TabularMdp TabularMdp::with_rewards(std::vector<double> entry_rewards, std::stri
     if (!std::isfinite(entry_rewards[k]))
       throw InvalidInput(source, "rewards", format_index({static_cast<long long>(k)}), format_value(entry_rewards[k]),
                          "finite");
+  check_representable(source, horizon_, entry_rewards);
   TabularMdp m = *this;
   m.reward_ = std::make_shared<const std::vector<double>>(std::move(entry_rewards));
   m.name_ = std::move(name);
@@ -62,6 +80,7 @@ TabularMdp TabularMdp::with_rewards(std::vector<double> entry_rewards, std::stri
 
 TabularMdp TabularMdp::with_horizon(int horizon) const {
   if (horizon < 1) throw InvalidInput(name_, "horizon", "", std::to_string(horizon), "horizon >= 1");
+  check_representable(name_, horizon, *reward_);
   TabularMdp m = *this;
   m.horizon_ = horizon;
   return m;
@@ -197,6 +216,7 @@ TabularMdp MdpBuilder::build() const {
   if (horizon_ < 1)
     throw InvalidInput(source_, "horizon", "", horizon_ == 0 ? "missing or 0" : std::to_string(horizon_),
                        "integer horizon >= 1");
+  check_representable(source_, horizon_, *rewards);
   TabularMdp m;
   m.dyn_ = std::move(dyn);
   m.reward_ = std::move(rewards);

@@ -100,4 +100,21 @@ check("corrupted trace rejected with exit 2", rc == 2 and ("checksum" in err or 
 rc, out, err = run("trace", os.path.join(tmp, "missing.trace"))
 check("missing trace exit 2", rc == 2, err)
 
+# A run whose iterates overflow (eta = 1e300: ||theta^1 - theta^0||^2 = inf) stops with its status:
+# exit 4, a line on stderr, "status" in the JSON, a "# status" line in the CSV, the trace's status.
+dj, dc, dt = (os.path.join(tmp, x) for x in ("div.json", "div.csv", "div.trace"))
+rc, out, err = run("run", "--step-size", "1e300", "--iterations", "5", "--json", dj, "--csv", dc, "--trace", dt)
+st = _json.load(open(dj))["status"] if os.path.exists(dj) else {}
+check("diverged run: exit 4 and the status on stderr", rc == 4 and "diverged at t = 0" in err, err)
+check("diverged run: JSON status names iteration and quantity",
+      st.get("state") == "diverged" and st.get("iteration") == 0 and "theta" in st.get("quantity", "") and
+      st.get("value") == "inf", str(st))
+check("diverged run: no non-finite record", os.path.exists(dj) and _json.load(open(dj))["records"] == [])
+check("diverged run: CSV says so", os.path.exists(dc) and "# status: diverged" in read(dc), read(dc)[:300] if os.path.exists(dc) else "")
+rc, out, err = run("trace", dt)
+check("diverged run: the trace keeps the status", rc == 0 and "status: diverged at t = 0" in out, out + err)
+# Negative control: the default step completes, status completed.
+rc, out, err = run("run", "--iterations", "3", "--json", dj)
+check("completed run: exit 0, status completed", rc == 0 and _json.load(open(dj))["status"] == {"state": "completed"}, err)
+
 finish()

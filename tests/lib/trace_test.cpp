@@ -2,7 +2,10 @@
 // iteration, a corrupted block is rejected.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 
@@ -87,6 +90,69 @@ TEST(TraceTest, InterruptedRunIsCompleteUpToAMarkedIteration) {
   EXPECT_EQ(t.last_iteration, 4);
   EXPECT_NE(trace_to_csv(t).find("INCOMPLETE"), std::string::npos);
   std::filesystem::remove(r.path);
+}
+
+/// Crash safety: the trace of a run cut at every byte (as a kill at any point of the writing
+/// leaves it) reads back, never throws past the header, and is complete up to the last whole
+/// block; only the whole file reads as complete, with the run's status. Both levels.
+TEST(TraceTest, CutAtAnyByteReadsBackUpToTheLastWholeBlock) {
+  for (const auto level : {TraceLevel::Summary, TraceLevel::Full}) {
+    const auto r = run_with_trace(level, "every-cut.trace");
+    std::ifstream f(r.path, std::ios::binary);
+    const std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    std::uint32_t header_len;
+    std::memcpy(&header_len, all.data() + 8, 4);
+    const std::size_t header_end = 12 + header_len;
+    // The block starts, from the ITER markers the writer put after the header.
+    std::vector<std::size_t> block_end;
+    for (std::size_t pos = all.find("ITER", header_end); pos != std::string::npos; pos = all.find("ITER", pos + 1)) {
+      std::uint64_t plen;
+      std::memcpy(&plen, all.data() + pos + 4, 8);
+      if (pos + 12 + plen + 8 <= all.size()) block_end.push_back(pos + 12 + plen + 8);
+      pos += 12 + plen + 7;
+    }
+    ASSERT_EQ(block_end.size(), 9u);  // t = 0..8
+    const auto cut_path = r.path + ".cut";
+    for (std::size_t len = 0; len <= all.size(); ++len) {
+      {
+        std::ofstream o(cut_path, std::ios::binary | std::ios::trunc);
+        o.write(all.data(), static_cast<std::streamsize>(len));
+      }
+      if (len < header_end) {
+        EXPECT_THROW(read_trace(cut_path), InvalidInput) << "cut at " << len;  // no header: exit 2
+        continue;
+      }
+      Trace t;
+      ASSERT_NO_THROW(t = read_trace(cut_path)) << "cut at " << len;
+      const auto whole = std::count_if(block_end.begin(), block_end.end(), [&](std::size_t e) { return e <= len; });
+      ASSERT_EQ(static_cast<long>(t.rows.size()), whole) << "cut at " << len;
+      EXPECT_EQ(t.last_iteration, whole - 1) << "cut at " << len;
+      EXPECT_EQ(t.complete, len == all.size()) << "cut at " << len;
+    }
+    std::filesystem::remove(cut_path);
+    std::filesystem::remove(r.path);
+  }
+}
+
+/// A diverged run's status is kept by the trace (the STAT block) and read back; a trace without
+/// a status block (an older writer) reads as completed.
+TEST(TraceTest, StatusRoundTrip) {
+  const auto path = (std::filesystem::temp_directory_path() / "status.trace").string();
+  {
+    TraceWriter w(path, {{"test", "status"}}, TraceLevel::Summary, 6, 3);
+    w.finish(RunStatus{true, 3, 1, 4, "d^t (direction)", std::numeric_limits<double>::infinity()});
+  }
+  const auto t = read_trace(path);
+  EXPECT_TRUE(t.complete);
+  EXPECT_TRUE(t.status.diverged);
+  EXPECT_EQ(t.status.text(), "diverged at t = 3: agent 1, d^t (direction)[4] = inf");
+  EXPECT_NE(trace_to_csv(t).find("# status: diverged at t = 3"), std::string::npos);
+  {
+    TraceWriter w(path, {{"test", "status"}}, TraceLevel::Summary, 6, 3);
+    w.finish();
+  }
+  EXPECT_FALSE(read_trace(path).status.diverged);  // negative control
+  std::filesystem::remove(path);
 }
 
 TEST(TraceTest, CorruptedBlockIsRejected) {

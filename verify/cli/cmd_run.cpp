@@ -75,9 +75,16 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
   if (tty) err << "\n";
   if (!o.trace.empty() && !trace)
     trace = make_trace();  // a run with no iteration still leaves a (complete, empty) trace
-  if (trace) trace->finish();
+  if (trace) trace->finish(res.status);
   // Everything computed: now write.
   write_run_outputs(o, cfg, res, models, theta_out, output_index, out);
+  if (res.status.diverged) {
+    err << "mdnpg run: " << res.status.text() << " ("
+        << (res.status.iteration == 0 ? std::string("no record")
+                                      : "the records of t = 0.." + std::to_string(res.status.iteration - 1))
+        << " written, with \"status\")\n";
+    return kExitDiverged;
+  }
   return kExitOk;
 }
 

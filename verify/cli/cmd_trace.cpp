@@ -25,6 +25,7 @@ Command make_trace_command() {
     if (!t.complete)
       err << "mdnpg trace: warning: the run was interrupted; the trace is complete up to iteration " << t.last_iteration
           << "\n";
+    if (t.status.diverged) err << "mdnpg trace: the run " << t.status.text() << "\n";
     if (!json_out.empty()) write_file_atomically(json_out, core::trace_to_json(t));
     if (!csv.empty()) write_file_atomically(csv, core::trace_to_csv(t));
     if (!csv.empty() || !json_out.empty()) return kExitOk;
@@ -33,7 +34,8 @@ Command make_trace_command() {
             : t.level == core::TraceLevel::Full ? "full"
                                                 : "summary")
         << ", d = " << t.d << ", n = " << t.n << "\n"
-        << "config: " << t.config.dump() << "\n";
+        << "config: " << t.config.dump() << "\n"
+        << "status: " << t.status.text() << "\n";
     return kExitOk;
   };
   return c;

@@ -15,6 +15,9 @@ namespace mdnpg::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;
 inline constexpr int kExitInvalid = 2;
+/// 3 is reserved for a check that found a violation. 4: mdnpg run stopped because a quantity
+/// became non-finite (the results are written, with their "status"; core/run_status.hpp).
+inline constexpr int kExitDiverged = 4;
 
 struct Command {
   std::string name;

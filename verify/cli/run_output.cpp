@@ -34,7 +34,8 @@ json option_json(const core::OptionValue& v) {
 void write_csv(const std::string& path, const json& cfg, const core::RunResult& res) {
   std::ostringstream os;
   os << std::setprecision(17) << "# mdnpg run " << cfg.dump() << "\n";
-  const auto keys = record_json(res.records[0]);
+  if (res.status.diverged) os << "# status: " << res.status.text() << "\n";
+  const auto keys = record_json(core::IterationRecord{});  // the column names (records may be empty)
   bool first = true;
   for (auto it = keys.begin(); it != keys.end(); ++it, first = false) os << (first ? "" : ",") << it.key();
   os << "\n";
@@ -79,7 +80,7 @@ void write_run_outputs(const RunOptions& o, const json& cfg, const core::RunResu
                        const core::AgentModels& models, const std::vector<double>& theta_out,
                        std::pair<int, int> output_index, std::ostream& out) {
   if (!o.json_file.empty()) {
-    json j = {{"config", cfg}, {"records", json::array()}};
+    json j = {{"config", cfg}, {"status", core::status_json(res.status)}, {"records", json::array()}};
     for (const auto& r : res.records) j["records"].push_back(record_json(r));
     write_file_atomically(o.json_file, j.dump(1) + "\n");
   }
@@ -95,8 +96,13 @@ void write_run_outputs(const RunOptions& o, const json& cfg, const core::RunResu
           << "  " << std::setw(14) << r.estimator_error << "\n";
   double avg = 0;
   for (const auto& r : res.records) avg += r.grad_norm2_avg / static_cast<double>(res.records.size());
-  out << "E||grad V(theta_out)||^2 for this run (theta_out uniform over i and t, exact given the path): " << avg
-      << "\n";
+  if (!res.records.empty())
+    out << "E||grad V(theta_out)||^2 for this run (theta_out uniform over i and t, exact given the path): " << avg
+        << "\n";
+  if (res.status.diverged) out << "status: " << res.status.text() << "\n";
+  if (theta_out.empty() && res.status.diverged)
+    out << "theta_out: the paper's rule drew agent " << output_index.first << ", iteration " << output_index.second
+        << ", which the run did not reach\n";
   if (!theta_out.empty()) {
     const auto g = core::global_objective(models, theta_out).gradient;
     double g2 = 0;

@@ -58,6 +58,9 @@ struct RunOutcome {
   /// the baselines without a tracker).
   std::vector<double> consensus, tracking;
   std::vector<double> theta_bar;  ///< final thetabar^{T+1} (mean over agents of theta^{T+1})
+  /// The run stopped at a non-finite quantity (core/run_status.hpp): its status text; the curves
+  /// are NaN from that iteration on and theta_bar is the mean of the last finite iterate.
+  std::string diverged;
 };
 
 /// One training run through the method registry, on the stream

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "experiments_parts.hpp"
@@ -59,6 +60,14 @@ RunOutcome execute(const RunSpec& r, std::uint64_t root_seed) {
     out.consensus.push_back(rec.consensus_error);
     out.tracking.push_back(rec.tracking_error);
   }
+  if (res.status.diverged) {  // unknown from the breakdown on: NaN (null in the documents, a gap in the plot)
+    out.diverged = res.status.text();
+    const auto len = static_cast<std::size_t>(r.iterations) + 1;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    out.values.resize(len, nan);
+    out.consensus.resize(len, nan);
+    out.tracking.resize(len, nan);
+  }
   const Eigen::VectorXd tb = res.theta_final.rowwise().mean();
   out.theta_bar.assign(tb.data(), tb.data() + tb.size());
   return out;
@@ -82,8 +91,19 @@ json series(const std::string& name, const std::vector<const RunOutcome*>& runs,
             BandKind kind) {
   const int T = static_cast<int>(((*runs[0]).*curve).size()) - 1;
   const int stride = std::max(1, (T + 499) / 500);
+  int diverged = 0;
+  json texts = json::array();
+  for (const auto* r : runs)
+    if (!r->diverged.empty()) {
+      ++diverged;
+      texts.push_back(r->diverged);
+    }
+  const std::string shown =
+      diverged == 0 ? name
+                    : name + " (" + std::to_string(diverged) + " of " + std::to_string(runs.size()) + " runs diverged)";
   json s = {
-      {"name", name}, {"x", json::array()}, {"mean", json::array()}, {"lo", json::array()}, {"hi", json::array()}};
+      {"name", shown}, {"x", json::array()}, {"mean", json::array()}, {"lo", json::array()}, {"hi", json::array()}};
+  if (diverged > 0) s["diverged"] = texts;
   for (int t = 0; t <= T; ++t) {
     if (t % stride != 0 && t != T) continue;
     std::vector<double> v;

@@ -94,8 +94,10 @@ void add_fit(const RateStudyOptions& o, const std::vector<const CellResult*>& mi
              std::vector<RateFit>& fits) {
   std::vector<std::pair<std::vector<double>, std::vector<double>>> per_seed(static_cast<std::size_t>(o.seeds));
   std::set<double> distinct;
+  int diverged = 0;
   for (const auto* c : mine) {
     if (!select(*c)) continue;
+    diverged += c->diverged.empty() ? 0 : 1;
     auto& [x, y] = per_seed[static_cast<std::size_t>(c->cell.seed_index)];
     x.push_back(x_of(*c));
     y.push_back(c->measured);
@@ -114,7 +116,8 @@ void add_fit(const RateStudyOptions& o, const std::vector<const CellResult*>& mi
   } catch (const std::invalid_argument&) {  // a non-finite or zero measured value
     f.estimate.slope = f.estimate.ci_low = f.estimate.ci_high = std::numeric_limits<double>::quiet_NaN();
     f.estimate.seeds = o.seeds;
-    f.verdict = "undetermined (a measured value is not positive and finite)";
+    f.verdict = diverged > 0 ? "undetermined (" + std::to_string(diverged) + " of its runs diverged: see the cells)"
+                             : "undetermined (a measured value is not positive and finite)";
   }
   fits.push_back(f);
 }

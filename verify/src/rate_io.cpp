@@ -49,6 +49,7 @@ reports::RateCellRecord cell_record(const CellResult& r) {
   c.measured = r.measured;
   c.final_grad_norm2 = r.final_grad_norm2;
   c.final_value = r.final_value;
+  if (!r.diverged.empty()) c.diverged = r.diverged;
   if (r.theorem.computed) {
     const auto& t = r.theorem;
     c.theorem = reports::RateTheoremConditionsRecord{
@@ -67,6 +68,7 @@ CellResult cell_result(const reports::RateCellRecord& c) {
   r.measured = c.measured;
   r.final_grad_norm2 = c.final_grad_norm2;
   r.final_value = c.final_value;
+  if (c.diverged) r.diverged = *c.diverged;
   if (c.theorem) {
     const auto& t = *c.theorem;
     r.theorem.computed = true;

@@ -2,6 +2,7 @@
 // a cell's models and W, and the run of one cell with its measured quantity and Fisher snapshot.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include <Eigen/Dense>
@@ -194,6 +195,11 @@ CellResult run_cell_impl(const RateStudyOptions& o, const RateCell& cell, Fisher
   const std::vector<double> theta0 = core::initial_parameters(models);
   const core::MdnpgResult res =
       detail::run_rate_algorithm(o, cell.algorithm, models, comm, theta0, r.schedule, T, r.run_seed);
+  if (res.status.diverged) {
+    r.diverged = res.status.text();  // no measured quantity over t = 0..T: the fits using the cell say so
+    r.measured = r.final_grad_norm2 = r.final_value = std::numeric_limits<double>::quiet_NaN();
+    return r;
+  }
   // The paper's measured quantity: the mean over t = 0..T of (1/n) sum_i ||grad V(theta_i^t)||^2.
   double sum = 0;
   for (const auto& rec : res.records) sum += rec.grad_norm2_avg;

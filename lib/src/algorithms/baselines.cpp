@@ -3,11 +3,13 @@
 // agent_models.hpp's global_objective).
 #include "mdnpg/core/baselines.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "mdnpg/core/methods.hpp"
+#include "mdnpg/core/run_status.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/exact.hpp"
 
@@ -22,13 +24,17 @@ IterationState baseline_state(int t, const Eigen::MatrixXd& Theta) {
   return IterationState{t, Theta, nan, nan, nan, {}, {}, {}, {}};
 }
 
-/// Records iteration t of a baseline and tells the caller (iterates, trace callback, progress).
-void report(RunResult& res, const RunControl& ctl, IterationRecord r, const Eigen::MatrixXd& Theta, int T) {
+/// Records iteration t of a baseline and tells the caller (iterates, trace callback, progress);
+/// false, with the status set, if the record is not finite (run_status.hpp): the caller stops.
+bool report(RunResult& res, const RunControl& ctl, IterationRecord r, const Eigen::MatrixXd& Theta, int T) {
+  res.status = record_status(r);
+  if (res.status.diverged) return false;
   res.records.push_back(std::move(r));
   const int t = res.records.back().t;
   if (ctl.keep_iterates) res.theta_history.push_back(Theta);
   if (ctl.on_iteration) ctl.on_iteration(res.records.back(), baseline_state(t, Theta));
   if (ctl.progress) ctl.progress(t, T);
+  return true;
 }
 
 using Eigen::MatrixXd;
@@ -45,27 +51,6 @@ void set_col(MatrixXd& X, int i, const std::vector<double>& v) {
 }
 VectorXd as_vec(const std::vector<double>& v) {
   return Eigen::Map<const VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
-
-void check_models(const std::string& source, const AgentModels& models, const std::vector<double>& theta0,
-                  int required_agents) {
-  if (!models.parametrization) throw InvalidInput(source, "parametrization", "", "null", "a parametrisation");
-  if (models.mdps.empty()) throw InvalidInput(source, "agents", "", "0 models", ">= 1 model");
-  if (required_agents > 0 && static_cast<int>(models.mdps.size()) != required_agents)
-    throw InvalidInput(source, "agents", "", std::to_string(models.mdps.size()) + " models",
-                       "exactly " + std::to_string(required_agents) + " (single-agent algorithm)");
-  if (theta0.size() != static_cast<std::size_t>(models.parametrization->num_params()))
-    throw InvalidInput(source, "theta0", "", "size " + std::to_string(theta0.size()),
-                       "size d = " + std::to_string(models.parametrization->num_params()));
-  for (std::size_t i = 0; i < theta0.size(); ++i)
-    if (!std::isfinite(theta0[i]))
-      throw InvalidInput(source, "theta0", format_index({static_cast<long long>(i)}), format_value(theta0[i]),
-                         "finite");
-  for (std::size_t i = 0; i < models.mdps.size(); ++i)
-    if (models.mdps[i].num_states() != models.parametrization->num_states() ||
-        models.mdps[i].num_actions() != models.parametrization->num_actions())
-      throw InvalidInput(source, "agent model", format_index({static_cast<long long>(i)}), models.mdps[i].name(),
-                         "S and A of the shared parametrisation");
 }
 
 /// The fields every algorithm fills the same way; tracker/omega fields NaN, estimator fields NaN
@@ -237,7 +222,7 @@ RunResult run_entropy_regularized_pg(const AgentModels& models, const Communicat
 RunResult detail::run_entropy_regularized_pg(const AgentModels& models, const Communicator& comm,
                                              const std::vector<double>& theta0, const EntropyPgOptions& o,
                                              const RunControl& ctl) {
-  check_models("entropy_pg", models, theta0, comm.num_agents());
+  validate_run_inputs("entropy_pg", models, theta0, comm.num_agents());
   const int n = comm.num_agents(), d = models.parametrization->num_params();
   std::vector<Rng> rng;
   for (int i = 0; i < n; ++i) rng.emplace_back(derive_seed(o.seed, static_cast<std::uint64_t>(i)));
@@ -262,10 +247,12 @@ RunResult detail::run_entropy_regularized_pg(const AgentModels& models, const Co
     MatrixXd Theta_next = Theta;
     comm.mix(Theta_next);
     Theta_next += o.step_size * G;
+    res.status = first_non_finite(t, {{"g^t (gradient estimate)", &G}, {"theta^{t+1}", &Theta_next}});
+    if (res.status.diverged) break;  // theta_final below is theta^t, the last finite iterate
     auto r = common_record(models, t, Theta, Theta_next, G, o.step_size);
     r.estimator_error = (G - Gex).squaredNorm();
     r.mean_estimator_error = (G - Gex).rowwise().mean().squaredNorm();
-    report(res, ctl, r, Theta, o.iterations);
+    if (!report(res, ctl, r, Theta, o.iterations)) break;
     Theta = Theta_next;
   }
   res.theta_final = Theta;
@@ -290,7 +277,7 @@ RunResult run_centralized_exact(const AgentModels& models, const std::vector<dou
 
 RunResult detail::run_centralized_exact(const AgentModels& models, const std::vector<double>& theta0,
                                         const CentralizedExactOptions& o, const RunControl& ctl) {
-  check_models("centralized_exact", models, theta0, -1);
+  validate_run_inputs("centralized_exact", models, theta0, -1);
   const int d = models.parametrization->num_params();
   const double n = static_cast<double>(models.mdps.size());
   const bool npg =
@@ -325,10 +312,12 @@ RunResult detail::run_centralized_exact(const AgentModels& models, const std::ve
     const auto dir = npg ? precondition(tab, p, cbar, &Fbar, g, o.preconditioner) : g;
     const MatrixXd D = as_vec(dir);
     const MatrixXd Theta_next = Theta + o.step_size * D;
+    res.status = first_non_finite(t, {{"d^t (direction)", &D}, {"theta^{t+1}", &Theta_next}});
+    if (res.status.diverged) break;  // theta_final below is theta^t, the last finite iterate
     auto r = common_record(models, t, Theta, Theta_next, D, o.step_size);
     r.estimator_error = 0;  // the direction uses grad V exactly
     r.mean_estimator_error = 0;
-    report(res, ctl, r, Theta, o.iterations);
+    if (!report(res, ctl, r, Theta, o.iterations)) break;
     Theta = Theta_next;
   }
   res.theta_final = Theta;
@@ -381,7 +370,7 @@ RunResult run_srvr_npg(const AgentModels& models, const std::vector<double>& the
 
 RunResult detail::run_srvr_npg(const AgentModels& models, const std::vector<double>& theta0, const SrvrNpgOptions& o,
                                const RunControl& ctl) {
-  check_models("srvr_npg", models, theta0, 1);
+  validate_run_inputs("srvr_npg", models, theta0, 1);
   const auto& mdp = models.mdps[0];
   const int d = models.parametrization->num_params();
   const bool fisher = o.preconditioner.kind != PreconditionerKind::Identity &&
@@ -407,11 +396,17 @@ RunResult detail::run_srvr_npg(const AgentModels& models, const std::vector<doub
     }
     const MatrixXd D = as_vec(precondition(tab, p, an.average_occupancy, &an.fisher, v, o.preconditioner));
     const MatrixXd Theta_next = Theta + o.step_size * D;
+    const MatrixXd estimate = as_vec(v), weight = MatrixXd::Constant(1, 1, omega);
+    res.status = first_non_finite(t, {{"v^t (gradient estimate)", &estimate},
+                                      {"omega^t (importance weight)", &weight},
+                                      {"d^t (direction)", &D},
+                                      {"theta^{t+1}", &Theta_next}});
+    if (res.status.diverged) break;  // theta_final below is theta^t, the last finite iterate
     auto r = common_record(models, t, Theta, Theta_next, D, o.step_size);
     r.estimator_error = (as_vec(v) - as_vec(an.gradient)).squaredNorm();
     r.mean_estimator_error = r.estimator_error;
     r.omega_mean = omega;
-    report(res, ctl, r, Theta, o.iterations);
+    if (!report(res, ctl, r, Theta, o.iterations)) break;
     p_prev = p;
     Theta = Theta_next;
   }
@@ -483,7 +478,7 @@ RunResult run_ppo_clip(const AgentModels& models, const std::vector<double>& the
 
 RunResult detail::run_ppo_clip(const AgentModels& models, const std::vector<double>& theta0, const PpoOptions& o,
                                const RunControl& ctl) {
-  check_models("ppo_clip", models, theta0, 1);
+  validate_run_inputs("ppo_clip", models, theta0, 1);
   const auto& mdp = models.mdps[0];
   const int d = models.parametrization->num_params();
   Rng rng(derive_seed(o.seed, 0));
@@ -501,10 +496,14 @@ RunResult detail::run_ppo_clip(const AgentModels& models, const std::vector<doub
     for (int e = 0; e < o.epochs; ++e) {
       const auto s = ppo_surrogate(samples, SoftmaxPolicy<double>(models.parametrization, th), o.clip);
       for (std::size_t k = 0; k < th.size(); ++k) th[k] += o.step_size * s.gradient[k];
+      if (!std::all_of(th.begin(), th.end(), [](double x) { return std::isfinite(x); }))
+        break;  // no policy at a non-finite theta: the check of theta^{t+1} below stops the run
     }
     const MatrixXd Theta_next = as_vec(th);
     const MatrixXd D = (Theta_next - Theta) / o.step_size;
-    report(res, ctl, common_record(models, t, Theta, Theta_next, D, o.step_size), Theta, o.iterations);
+    res.status = first_non_finite(t, {{"theta^{t+1}", &Theta_next}});
+    if (res.status.diverged) break;  // theta_final below is theta^t, the last finite iterate
+    if (!report(res, ctl, common_record(models, t, Theta, Theta_next, D, o.step_size), Theta, o.iterations)) break;
     Theta = Theta_next;
   }
   res.theta_final = Theta;

@@ -5,6 +5,7 @@
 
 #include "mdnpg/core/conditional_moments.hpp"
 #include "mdnpg/core/methods.hpp"
+#include "mdnpg/core/run_status.hpp"
 #include "mdnpg/core/sampling.hpp"
 #include "agent_loop.hpp"
 #include "mdnpg/tabular/error.hpp"
@@ -120,7 +121,23 @@ class Runner {
       });
       MatrixXd Theta_next = Theta + eta * D;
       comm_.mix(Theta_next);
-      res.records.push_back(record(t, Theta, Theta_next, V, Y, D, G, omegas));
+      const MatrixXd omega = as_agent_row(omegas);
+      res.status = first_non_finite(t, {{"v^t (gradient estimate)", &V},
+                                        {"omega^t (importance weight)", &omega},
+                                        {"y^{t+1} (tracker)", &Y},
+                                        {"d^t (direction)", &D},
+                                        {"theta^{t+1}", &Theta_next}});
+      if (res.status.diverged) {
+        res.theta_final = Theta;  // theta^t, the last finite iterate
+        break;
+      }
+      auto rec = record(t, Theta, Theta_next, V, Y, D, G, omegas);
+      res.status = record_status(rec);
+      if (res.status.diverged) {
+        res.theta_final = Theta;
+        break;
+      }
+      res.records.push_back(std::move(rec));
       if (ctl.keep_iterates) res.theta_history.push_back(Theta);
       if (ctl.on_iteration) {
         IterationState st{t, Theta, V, Y, D, {}, {}, omegas, {}};
@@ -283,17 +300,7 @@ RunResult run_mdnpg(const AgentModels& models, const Communicator& comm, const s
 RunResult detail::run_mdnpg(const AgentModels& models, const Communicator& comm, const std::vector<double>& theta0,
                             const MdnpgOptions& options, const RunControl& control) {
   if (comm.num_agents() < 1) throw InvalidInput("mdnpg", "num_agents", "", std::to_string(comm.num_agents()), ">= 1");
-  if (static_cast<int>(models.mdps.size()) != comm.num_agents())
-    throw InvalidInput("mdnpg", "agents", "", std::to_string(models.mdps.size()) + " models",
-                       "one model per agent of the graph (" + std::to_string(comm.num_agents()) + ")");
-  if (theta0.size() != static_cast<std::size_t>(models.parametrization->num_params()))
-    throw InvalidInput("mdnpg", "theta0", "", "size " + std::to_string(theta0.size()),
-                       "size d = " + std::to_string(models.parametrization->num_params()));
-  for (std::size_t i = 0; i < models.mdps.size(); ++i)
-    if (models.mdps[i].num_states() != models.parametrization->num_states() ||
-        models.mdps[i].num_actions() != models.parametrization->num_actions())
-      throw InvalidInput("mdnpg", "agent model", format_index({static_cast<long long>(i)}), models.mdps[i].name(),
-                         "S and A of the shared parametrisation");
+  validate_run_inputs("mdnpg", models, theta0, comm.num_agents());
   Runner r(models, comm, options);
   return r.run(theta0, control);
 }

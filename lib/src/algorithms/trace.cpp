@@ -26,6 +26,23 @@ void put(std::string& buf, const X& x) {
 void put_matrix(std::string& buf, const Eigen::MatrixXd& M) {
   buf.append(reinterpret_cast<const char*>(M.data()), static_cast<std::size_t>(M.size()) * sizeof(double));
 }
+
+/// A header size: an integer >= lo and < 2^31.
+int header_int(const nlohmann::json& h, const char* key, int lo, const std::string& path) {
+  const auto& v = h.at(key);
+  if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > std::numeric_limits<int>::max())
+    throw InvalidInput(path, "trace header", key, v.dump().substr(0, 40),
+                       "an integer in [" + std::to_string(lo) + ", 2^31)");
+  return v.get<int>();
+}
+
+/// An iteration, state or action stored as a double: a whole number in [0, 2^31).
+int index_entry(double x, const std::string& path, std::size_t pos) {
+  if (!(x >= 0 && x < 2147483648.0) || x != std::floor(x))
+    throw InvalidInput(path, "trace block", "[byte " + std::to_string(pos) + "]", format_value(x),
+                       "an iteration, state or action index (a whole number >= 0)");
+  return static_cast<int>(x);
+}
 }  // namespace
 
 const std::vector<std::string>& trace_columns() {
@@ -149,12 +166,54 @@ void TraceWriter::append(const IterationRecord& r, const IterationState* state) 
   if (!f_) throw InvalidInput(path_, "trace file", "", "write failed", "writable to the end (disk full?)");
 }
 
-void TraceWriter::finish() {
+void TraceWriter::finish(const RunStatus& status) {
+  const std::string js = status_json(status).dump();
+  const auto len = static_cast<std::uint32_t>(js.size());
+  const std::uint64_t sum = fnv1a(js.data(), js.size());
+  f_.write("STAT", 4);
+  f_.write(reinterpret_cast<const char*>(&len), 4);
+  f_.write(js.data(), static_cast<std::streamsize>(js.size()));
+  f_.write(reinterpret_cast<const char*>(&sum), 8);
   f_.write("DONE", 4);
   f_.write(reinterpret_cast<const char*>(&blocks_), 8);
   f_.flush();
   f_.close();
 }
+
+namespace {
+/// The header of a trace into t (config, level, d, n, H, B); returns its length in bytes.
+std::size_t read_header(const std::string& all, const std::string& path, Trace& t) {
+  std::uint32_t len;
+  std::memcpy(&len, all.data() + 8, 4);
+  if (12 + static_cast<std::size_t>(len) > all.size())
+    throw InvalidInput(path, "trace header", "[byte 8]", "length " + std::to_string(len), "within the file");
+  nlohmann::json h;
+  try {
+    h = parse_json_limited(all.substr(12, len), path);
+    t.config = h.at("config");
+    const auto lv = h.at("level").get<std::string>();
+    t.level = lv == "exact" ? TraceLevel::Exact : lv == "full" ? TraceLevel::Full : TraceLevel::Summary;
+    t.d = header_int(h, "d", 1, path);
+    t.n = header_int(h, "n", 1, path);
+    t.H = header_int(h, "H", 0, path);
+    t.B = header_int(h, "B", 1, path);
+    // The block sizes below are products of d, n, H and B: sizes whose blocks could not be
+    // addressed (over 2^50 bytes) cannot be a trace and would overflow that arithmetic.
+    const double block_doubles = (4.0 * t.d * t.n + t.n * (1.0 + t.B * (3.0 * t.H + 1))) + 2.0 * t.d * t.n + t.d +
+                                 static_cast<double>(t.n) * kAgentDetailColumns + 64;
+    if (block_doubles * 8 > 0x1p50)
+      throw InvalidInput(path, "trace header", "",
+                         "d, n, H, B = " + std::to_string(t.d) + ", " + std::to_string(t.n) + ", " +
+                             std::to_string(t.H) + ", " + std::to_string(t.B),
+                         "iteration blocks of at most 2^50 bytes");
+    if (h.at("columns").get<std::vector<std::string>>() != trace_columns())
+      throw InvalidInput(path, "trace header", "", "columns", "the columns of this mdnpg version");
+  } catch (const nlohmann::json::exception& e) {
+    throw InvalidInput(path, std::string("trace header is not valid (") + e.what() + ")");
+  }
+  return len;
+}
+}  // namespace
 
 Trace read_trace(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
@@ -162,26 +221,8 @@ Trace read_trace(const std::string& path) {
   std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   if (all.size() < 12 || std::memcmp(all.data(), kMagic, 8) != 0)
     throw InvalidInput(path, "trace header", "[byte 0]", "not MDNPGTR1", "an mdnpg trace file");
-  std::uint32_t len;
-  std::memcpy(&len, all.data() + 8, 4);
-  if (12 + static_cast<std::size_t>(len) > all.size())
-    throw InvalidInput(path, "trace header", "[byte 8]", "length " + std::to_string(len), "within the file");
   Trace t;
-  nlohmann::json h;
-  try {
-    h = parse_json_limited(all.substr(12, len), path);
-    t.config = h.at("config");
-    const auto lv = h.at("level").get<std::string>();
-    t.level = lv == "exact" ? TraceLevel::Exact : lv == "full" ? TraceLevel::Full : TraceLevel::Summary;
-    t.d = h.at("d").get<int>();
-    t.n = h.at("n").get<int>();
-    t.H = h.at("H").get<int>();
-    t.B = h.at("B").get<int>();
-    if (h.at("columns").get<std::vector<std::string>>() != trace_columns())
-      throw InvalidInput(path, "trace header", "", "columns", "the columns of this mdnpg version");
-  } catch (const nlohmann::json::exception& e) {
-    throw InvalidInput(path, std::string("trace header is not valid (") + e.what() + ")");
-  }
+  const std::size_t len = read_header(all, path, t);
   const std::size_t ncol = trace_columns().size();
   const std::size_t mat = static_cast<std::size_t>(t.d) * static_cast<std::size_t>(t.n);
   const std::size_t tau_len = 3 * static_cast<std::size_t>(t.H) + 1;  // states, actions, rewards
@@ -197,6 +238,20 @@ Trace read_trace(const std::string& path) {
   };
   std::size_t pos = 12 + len;
   while (pos < all.size()) {
+    if (all.size() - pos >= 8 && all.compare(pos, 4, "STAT") == 0) {
+      std::uint32_t slen;
+      std::memcpy(&slen, all.data() + pos + 4, 4);
+      if (all.size() - pos - 8 < static_cast<std::size_t>(slen) + 8) break;  // cut inside the status: interrupted
+      const char* p = all.data() + pos + 8;
+      std::uint64_t sum;
+      std::memcpy(&sum, p + slen, 8);
+      if (sum != fnv1a(p, slen))
+        throw InvalidInput(path, "trace status", "[byte " + std::to_string(pos) + "]", "checksum mismatch",
+                           "an intact block (the file is corrupted)");
+      t.status = status_from_json(parse_json_limited(std::string(p, slen), path), path);
+      pos += 8 + static_cast<std::size_t>(slen) + 8;
+      continue;
+    }
     if (all.size() - pos >= 12 && all.compare(pos, 4, "DONE") == 0) {
       std::uint64_t count;
       std::memcpy(&count, all.data() + pos + 4, 8);
@@ -227,7 +282,7 @@ Trace read_trace(const std::string& path) {
     std::memcpy(row.data(), p, ncol * sizeof(double));
     if (t.level != TraceLevel::Summary) {
       IterationState st;
-      st.t = static_cast<int>(row[0]);
+      st.t = index_entry(row[0], path, pos);
       const char* m = p + ncol * sizeof(double);
       const auto take = [&m](Eigen::MatrixXd& M, Eigen::Index r, Eigen::Index c) {
         M.resize(r, c);
@@ -244,8 +299,8 @@ Trace read_trace(const std::string& path) {
           const Eigen::Index o0 = 1 + static_cast<Eigen::Index>(static_cast<std::size_t>(b) * tau_len);
           if (std::isnan(agents(o0, i))) continue;
           Trajectory tau;
-          for (int hh = 0; hh <= t.H; ++hh) tau.states.push_back(static_cast<int>(agents(o0 + hh, i)));
-          for (int hh = 0; hh < t.H; ++hh) tau.actions.push_back(static_cast<int>(agents(o0 + 1 + t.H + hh, i)));
+          for (int hh = 0; hh <= t.H; ++hh) tau.states.push_back(index_entry(agents(o0 + hh, i), path, pos));
+          for (int hh = 0; hh < t.H; ++hh) tau.actions.push_back(index_entry(agents(o0 + 1 + t.H + hh, i), path, pos));
           for (int hh = 0; hh < t.H; ++hh) tau.rewards.push_back(agents(o0 + 1 + 2 * t.H + hh, i));
           if (b == 0) st.trajectories.push_back(tau);
           if (per > 1) st.initial_batch[static_cast<std::size_t>(i)].push_back(std::move(tau));
@@ -268,7 +323,7 @@ Trace read_trace(const std::string& path) {
     t.rows.push_back(std::move(row));
     pos += 12 + plen + 8;
   }
-  t.last_iteration = t.rows.empty() ? -1 : static_cast<int>(t.rows.back()[0]);
+  t.last_iteration = t.rows.empty() ? -1 : index_entry(t.rows.back()[0], path, pos);
   return t;
 }
 
@@ -276,6 +331,7 @@ std::string trace_to_csv(const Trace& t) {
   std::string s =
       "# " + t.config.dump() +
       (t.complete ? "" : " (INCOMPLETE: interrupted after iteration " + std::to_string(t.last_iteration) + ")") + "\n";
+  if (t.status.diverged) s += "# status: " + t.status.text() + "\n";
   const auto& cols = trace_columns();
   for (std::size_t i = 0; i < cols.size(); ++i) s += (i ? "," : "") + cols[i];
   s += "\n";
@@ -306,6 +362,7 @@ nlohmann::json trajectory_json(const Trajectory& tau) {
 std::string trace_to_json(const Trace& t) {
   nlohmann::json j = {{"config", t.config},
                       {"complete", t.complete},
+                      {"status", status_json(t.status)},
                       {"last_iteration", t.last_iteration},
                       {"level", t.level == TraceLevel::Exact  ? "exact"
                                 : t.level == TraceLevel::Full ? "full"

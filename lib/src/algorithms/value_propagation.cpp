@@ -2,6 +2,8 @@
 // softmax temporal consistency, the exact regularised objective, and the decentralized loop.
 #include "mdnpg/core/value_propagation.hpp"
 
+#include "mdnpg/core/run_status.hpp"
+
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
 #include <algorithm>
@@ -46,21 +48,9 @@ void check_size(const std::string& field, std::size_t got, std::size_t want) {
 }
 
 void check_models(const AgentModels& models, const std::vector<double>& theta0, int agents) {
-  if (!models.parametrization) throw InvalidInput(kSource, "parametrization", "", "null", "a parametrisation");
-  if (static_cast<int>(models.mdps.size()) != agents)
-    throw InvalidInput(kSource, "agents", "", std::to_string(models.mdps.size()) + " models",
-                       "one per agent of the communicator (" + std::to_string(agents) + ")");
-  check_size("theta0", theta0.size(), uz(models.parametrization->num_params()));
-  for (std::size_t i = 0; i < theta0.size(); ++i)
-    if (!std::isfinite(theta0[i]))
-      throw InvalidInput(kSource, "theta0", format_index({static_cast<long long>(i)}), format_value(theta0[i]),
-                         "finite");
+  validate_run_inputs(kSource, models, theta0, agents);
   for (std::size_t i = 0; i < models.mdps.size(); ++i) {
     const auto& m = models.mdps[i];
-    if (m.num_states() != models.parametrization->num_states() ||
-        m.num_actions() != models.parametrization->num_actions())
-      throw InvalidInput(kSource, "agent model", format_index({static_cast<long long>(i)}), m.name(),
-                         "S and A of the shared parametrisation");
     check_discounted(m);
     if (m.gamma() != models.mdps[0].gamma())
       throw InvalidInput(kSource, "agent model gamma", format_index({static_cast<long long>(i)}),
@@ -132,6 +122,8 @@ class LocalStep {
     const double c1 = 1 - std::pow(o_.adam_beta1, k_), c2 = 1 - std::pow(o_.adam_beta2, k_);
     return -((m_ / c1).array() / ((v_ / c2).array().sqrt() + o_.adam_epsilon)).matrix();
   }
+  /// Adam's running second moment (zero for SGD): it overflows before the step does (G^2).
+  const MatrixXd& second_moment() const { return v_; }
 
  private:
   const ValuePropagationOptions& o_;
@@ -190,7 +182,19 @@ ValuePropagationRun run_loop(const AgentModels& models, const Communicator& comm
     V_next += o.value_step_size * step_value(GV);
     comm.mix(Theta_next);
     Theta_next += o.policy_step_size * D;
-    res.records.push_back(make_record(models, t, Theta, Theta_next, D, o.policy_step_size));
+    res.status = first_non_finite(t, {{"grad_theta Lhat (gradient estimate)", &GT},
+                                      {"grad_V Lhat (gradient estimate)", &GV},
+                                      {"Adam second moment of theta", &step_theta.second_moment()},
+                                      {"Adam second moment of V", &step_value.second_moment()},
+                                      {"rho^{t+1} (dual variable)", &Rho},
+                                      {"V^{t+1} (value estimate)", &V_next},
+                                      {"d^t (direction)", &D},
+                                      {"theta^{t+1}", &Theta_next}});
+    if (res.status.diverged) break;  // theta_final below is theta^t, the last finite iterate
+    auto rec = make_record(models, t, Theta, Theta_next, D, o.policy_step_size);
+    res.status = record_status(rec);
+    if (res.status.diverged) break;
+    res.records.push_back(std::move(rec));
     if (with_objective) {
       const auto obj =
           value_propagation_objective(models, as_std(Theta.rowwise().mean()), as_std(V.rowwise().mean()), lambda);

@@ -27,6 +27,7 @@
 #include "mdnpg/core/communicator.hpp"
 #include "mdnpg/core/estimators.hpp"
 #include "mdnpg/core/preconditioner.hpp"
+#include "mdnpg/core/run_status.hpp"
 #include "mdnpg/core/sampling.hpp"
 #include "mdnpg/tabular/mdp.hpp"
 #include "mdnpg/tabular/policy.hpp"
@@ -114,6 +115,7 @@ struct RunResult {
   std::vector<Eigen::MatrixXd> theta_history;  ///< theta^t, t = 0..T (kept when keep_iterates)
   std::uint64_t seed = 0;
   int completed_iterations = 0;  ///< T + 1 when the run finished
+  RunStatus status;              ///< completed, or where a quantity became non-finite (run_status.hpp)
 };
 /// The former name, kept for verify/src/rate.cpp and core/value_propagation.hpp.
 using MdnpgResult = RunResult;

@@ -11,7 +11,9 @@
 //                  trajectories of the initial minibatch); at level exact also grad_local,
 //                  grad_global (d x n), grad V(thetabar^t) (d), agent (n x 7), V(thetabar^{t+1}),
 //                  E[tracking^{t+2}|F_t]) | u64 FNV-1a
-//   at the end:    "DONE" | u64 number of iteration blocks
+//   at the end:    "STAT" | u32 length | the run's status JSON (run_status.hpp) | u64 FNV-1a,
+//                  then "DONE" | u64 number of iteration blocks (a trace of an older version may
+//                  end with DONE alone: its status reads as completed)
 #pragma once
 
 #include <cstdint>
@@ -23,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mdnpg/core/mdnpg.hpp"
+#include "mdnpg/core/run_status.hpp"
 
 namespace mdnpg::core {
 
@@ -43,8 +46,8 @@ class TraceWriter {
               int B = 1);
   /// Appends iteration t; at level Full the four d x n state matrices are required.
   void append(const IterationRecord& r, const IterationState* state = nullptr);
-  /// Writes the end marker. A trace without it reads as interrupted.
-  void finish();
+  /// Writes the run's status and the end marker. A trace without them reads as interrupted.
+  void finish(const RunStatus& status = {});
 
  private:
   std::ofstream f_;
@@ -62,6 +65,7 @@ struct Trace {
   std::vector<IterationState> states;     ///< level Full only
   bool complete = false;                  ///< the end marker was found and matches
   int last_iteration = -1;                ///< the marked iteration the trace is complete up to
+  RunStatus status;                       ///< how the run ended (complete traces only)
 };
 
 /// Reads a trace. Throws InvalidInput (naming the file, the block and the byte offset) for a bad

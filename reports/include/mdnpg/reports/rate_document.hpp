@@ -69,6 +69,9 @@ struct RateCellRecord {
   int batch_size = 0;
   double rho = 0, measured = 0, final_grad_norm2 = 0, final_value = 0;
   std::optional<RateTheoremConditionsRecord> theorem;  ///< theorem schedule only
+  /// The run stopped at a non-finite quantity: the status text (core/run_status.hpp); measured and
+  /// the final values are then null, and the fits that would use the cell are undetermined.
+  std::optional<std::string> diverged;
 };
 
 /// One log-log fit: kind "nT", "T" (at n = fixed) or "n" (at T = fixed), the mean per-seed slope

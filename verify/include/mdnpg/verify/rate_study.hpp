@@ -78,6 +78,9 @@ struct CellResult {
   double final_grad_norm2 = 0;  ///< (1/n) sum_i ||grad V(theta_i^T)||^2
   double final_value = 0;       ///< V(thetabar^T)
   TheoremConditions theorem;    ///< computed for theorem-schedule cells
+  /// The run stopped at a non-finite quantity: its status text (core/run_status.hpp); measured
+  /// and the final values are then NaN. Empty when the run completed.
+  std::string diverged;
 };
 
 /// The theorem schedule of a cell (RateScheduleKind::Theorem), and its conditions in *conditions
