@@ -5,9 +5,11 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <optional>
 
 #include "mdnpg/tabular/error.hpp"
+#include "mdnpg/tabular/json_input.hpp"
 #include "mdnpg/verify/files.hpp"
 #include "mdnpg/verify/parallel_map.hpp"
 #include "mdnpg/verify/rate_io.hpp"
@@ -31,7 +33,7 @@ std::optional<CellResult> read_cell(const std::string& path, const json& fingerp
   std::ifstream f(path, std::ios::binary);
   if (!f) return std::nullopt;
   try {
-    const json j = json::parse(f);
+    const json j = parse_json_limited(std::string(std::istreambuf_iterator<char>(f), {}), path);
     if (!j.contains("code") || j.at("code") != cell_code_version() || j.at("study") != fingerprint ||
         j.at("cell") != cell_key(cell)) {
       *invalid = true;
