@@ -14,4 +14,5 @@ mdnpg_add_library(mdnpg_tabular tabular
     src/model_io.cpp
     src/cassandra.cpp
     src/json_input.cpp
+    src/memory.cpp
   DEPS Boost::headers nlohmann_json::nlohmann_json)

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "mdnpg/tabular/error.hpp"
+#include "mdnpg/tabular/memory.hpp"
 #include "mdnpg/tabular/tolerance.hpp"
 
 namespace mdnpg::tabular {
@@ -108,6 +109,9 @@ MdpBuilder::MdpBuilder(int num_states, int num_actions, std::string source)
   if (static_cast<long long>(S_) * A_ > std::numeric_limits<std::int32_t>::max())
     throw InvalidInput(source_, "num_states*num_actions", "", std::to_string(static_cast<long long>(S_) * A_),
                        "fits in 32 bits");
+  // Every (s, a) row needs an entry (32 bytes) and its CSR offset, count and sum (24 bytes).
+  require_memory(source_, 56.0 * S_ * A_ + 8.0 * S_,
+                 "56 bytes per (s, a) row and 8 per state, S = " + std::to_string(S_) + ", A = " + std::to_string(A_));
 }
 
 MdpBuilder& MdpBuilder::add(int s, int a, int s_next, double p, double r) {

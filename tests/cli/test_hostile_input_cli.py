@@ -51,4 +51,22 @@ with tempfile.TemporaryDirectory() as tmp:
     rc, out, err = run("exact", "--theta", path)
     check("theta nested exactly to the limit: rejected for its content, not its depth",
           rc == 2 and "nesting depth" not in err, f"rc={rc} err={err[:300]}")
+    # Resource limits: a model whose rows alone would need 1.1e11 bytes, from a 150-byte file, is
+    # refused before anything is allocated (the process stays small); --max-memory lowers the limit
+    # (the default GridWorld then refused), and a bad size is a usage error.
+    import resource
+    big = write("big.json", '{"num_states": 40000000, "num_actions": 50, "sparse_transitions": [[0,0,0,1,0]], '
+                            '"initial_distribution": [1], "gamma": 0.9, "horizon": 5}')
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    rc, out, err = run("exact", "--mdp", big)
+    after = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    check("oversized model refused before allocation", rc == 2 and "memory = 112320000000 bytes" in err and out == "", err)
+    check("oversized model: the process stayed under 200 MB", after < 200 * 1024, f"max RSS {after} KB (before {before})")
+    rc, out, err = run("exact", "--max-memory", "1K")
+    check("--max-memory 1K refuses the default model", rc == 2 and "limit of 1024 bytes" in err, err)
+    rc, out, err = run("exact", "--max-memory=64M")
+    check("--max-memory=64M runs the default model", rc == 0, err)
+    rc, out, err = run("exact", "--max-memory", "12Q")
+    check("a bad size is exit 2 naming max-memory", rc == 2 and "max-memory = 12Q" in err, err)
+
 finish()

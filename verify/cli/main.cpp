@@ -2,9 +2,13 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <new>
+#include <string>
+#include <vector>
 
 #include "command.hpp"
 #include "mdnpg/tabular/error.hpp"
+#include "mdnpg/tabular/memory.hpp"
 
 namespace {
 std::vector<mdnpg::cli::Command> commands() {
@@ -14,9 +18,35 @@ std::vector<mdnpg::cli::Command> commands() {
           mdnpg::cli::make_verify_command()};
 }
 
+/// The option every command takes, --max-memory SIZE (or --max-memory=SIZE): removed from args and
+/// set as the process's limit (tabular/memory.hpp) before the command parses the rest.
+void take_max_memory(std::vector<std::string>& args) {
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    std::string value;
+    std::size_t n = 0;
+    if (args[k] == "--max-memory") {
+      if (k + 1 >= args.size())
+        throw mdnpg::InvalidInput("options", "--max-memory", "", "missing", "a size, e.g. 512M or 4G");
+      value = args[k + 1];
+      n = 2;
+    } else if (args[k].rfind("--max-memory=", 0) == 0) {
+      value = args[k].substr(13);
+      n = 1;
+    } else {
+      continue;
+    }
+    mdnpg::set_memory_limit(mdnpg::parse_memory_size(value, "options"));
+    args.erase(args.begin() + static_cast<std::ptrdiff_t>(k), args.begin() + static_cast<std::ptrdiff_t>(k + n));
+    --k;
+  }
+}
+
 void usage(std::ostream& os) {
   os << "mdnpg: exact-model verification of decentralized natural policy gradient (MDNPG)\n\n"
-        "usage: mdnpg <command> [options]   (mdnpg <command> --help for its options)\n\ncommands:\n";
+        "usage: mdnpg <command> [options]   (mdnpg <command> --help for its options)\n"
+        "every command also takes --max-memory SIZE (e.g. 512M, 4G; default half the machine's memory, or\n"
+        "MDNPG_MAX_MEMORY): a computation whose memory estimate exceeds it is refused before it allocates\n\n"
+        "commands:\n";
   for (const auto& c : commands())
     os << "  " << c.name << std::string(10 - std::min<std::size_t>(9, c.name.size()), ' ') << c.summary << "\n";
 }
@@ -37,6 +67,7 @@ int main(int argc, char** argv) {
   for (const auto& c : commands()) {
     if (c.name != name) continue;
     try {
+      take_max_memory(args);
       return c.run(args, std::cout, std::cerr);
     } catch (const CLI::CallForHelp&) {
       return kExitOk;  // help was printed by the command
@@ -46,6 +77,10 @@ int main(int argc, char** argv) {
     } catch (const mdnpg::InvalidInput& e) {
       std::cerr << "mdnpg " << name << ": error: " << e.what() << "\n";
       return kExitInvalid;
+    } catch (const std::bad_alloc&) {
+      std::cerr << "mdnpg " << name << ": error: out of memory (an estimate missed an allocation: lower the sizes, "
+                << "or set --max-memory below what the machine has)\n";
+      return kExitInternal;
     } catch (const std::exception& e) {
       std::cerr << "mdnpg " << name << ": internal error: " << e.what() << "\n";
       return kExitInternal;

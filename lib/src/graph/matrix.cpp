@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "mdnpg/tabular/error.hpp"
+#include "mdnpg/tabular/memory.hpp"
 
 namespace mdnpg::graph {
 
@@ -52,6 +53,10 @@ SparseMatrix to_sparse(const Eigen::MatrixXd& W) {
   return S;
 }
 
-Eigen::MatrixXd to_dense(const SparseMatrix& W) { return Eigen::MatrixXd(W); }
+Eigen::MatrixXd to_dense(const SparseMatrix& W) {
+  require_memory("dense W", 8.0 * static_cast<double>(W.rows()) * static_cast<double>(W.cols()),
+                 "n^2 doubles, n = " + std::to_string(W.rows()));
+  return Eigen::MatrixXd(W);
+}
 
 }  // namespace mdnpg::graph

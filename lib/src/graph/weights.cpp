@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "mdnpg/tabular/error.hpp"
+#include "mdnpg/tabular/memory.hpp"
 
 namespace mdnpg::graph {
 
@@ -46,6 +47,7 @@ BestConstantWeights best_constant_weights(const Graph& g) {
                        "a connected graph (alpha = 2 / (lambda_1 + lambda_{n-1}) needs lambda_{n-1}(L) > 0)");
   BestConstantWeights b;
   if (n == 1) return b;  // W = [1] for any alpha
+  require_memory("weights best-constant", 8.0 * n * n, "the dense n^2 Laplacian, n = " + std::to_string(n));
   Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);
   for (int i = 0; i < n; ++i) {
     L(i, i) = g.degree(i);

@@ -6,6 +6,7 @@
 
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/exact.hpp"
+#include "mdnpg/tabular/memory.hpp"
 
 namespace mdnpg::tabular {
 namespace detail {
@@ -121,6 +122,8 @@ PolicyTable<T> policy_table(const SoftmaxPolicy<T>& policy) {
 
 template <class T>
 std::vector<T> BlockFisher<T>::to_dense() const {
+  require_memory("dense Fisher matrix", static_cast<double>(dim) * dim * sizeof(T),
+                 "d^2 entries, d = " + std::to_string(dim));
   const std::size_t d = detail::uz(dim);
   std::vector<T> F(d * d, T(0.0));
   for (const auto& b : blocks) {
@@ -149,6 +152,9 @@ template <class T>
 std::vector<std::vector<T>> state_distributions(const TabularMdp& mdp, const SoftmaxPolicy<T>& policy) {
   detail::check_policy_fits(mdp, policy);
   const auto tab = policy_table(policy);
+  require_memory(mdp.name(), (mdp.horizon() + 1.0) * mdp.num_states() * sizeof(T),
+                 "(H + 1) x S state distributions, H = " + std::to_string(mdp.horizon()) +
+                     ", S = " + std::to_string(mdp.num_states()));
   std::vector<std::vector<T>> d(detail::uz(mdp.horizon()) + 1);
   d[0] = detail::initial<T>(mdp);
   for (int h = 0; h < mdp.horizon(); ++h) {
@@ -164,6 +170,9 @@ ValueTables<T> value_tables(const TabularMdp& mdp, const SoftmaxPolicy<T>& polic
   const auto tab = policy_table(policy);
   const int S = mdp.num_states(), A = mdp.num_actions(), H = mdp.horizon();
   const std::size_t SA = detail::uz(S) * detail::uz(A);
+  require_memory(mdp.name(), (static_cast<double>(H) * S * A + (H + 1.0) * S) * sizeof(T),
+                 "H x S x A and (H + 1) x S value tables, H = " + std::to_string(H) + ", S = " + std::to_string(S) +
+                     ", A = " + std::to_string(A));
   ValueTables<T> vt;
   vt.Q.assign(detail::uz(H) * SA, T(0.0));
   vt.U.assign((detail::uz(H) + 1) * detail::uz(S), T(0.0));
@@ -193,6 +202,12 @@ ExactAnalysis<T> analyze(const TabularMdp& mdp, const SoftmaxPolicy<T>& policy, 
   const std::size_t uS = detail::uz(S), uA = detail::uz(A);
   ExactAnalysis<T> out;
   const bool need_d = request.gradient || request.fisher || request.keep_state_distributions;
+  require_memory(
+      mdp.name(),
+      ((need_d ? H + 1.0 : 0.0) * S + 3.0 * S * A + (request.fisher ? static_cast<double>(S) * A * A : 0.0)) *
+          sizeof(T),
+      "(H + 1) x S state distributions, S x A gradient weights and S blocks of A x A, H = " + std::to_string(H) +
+          ", S = " + std::to_string(S) + ", A = " + std::to_string(A));
   // Forward pass: d_0..d_H (kept only as long as needed).
   std::vector<std::vector<T>> d;
   if (need_d) {
@@ -575,6 +590,7 @@ template <class T>
 std::vector<T> value_hessian(const TabularMdp& mdp, const SoftmaxPolicy<T>& policy) {
   using D = Dual<T>;
   const std::size_t d = detail::uz(policy.num_params());
+  require_memory(mdp.name(), static_cast<double>(d) * d * sizeof(T), "the d^2 Hessian, d = " + std::to_string(d));
   std::vector<T> Hm(d * d);
   std::vector<D> th(d);
   for (std::size_t i = 0; i < d; ++i) th[i] = D(policy.theta()[i], T(0.0));
