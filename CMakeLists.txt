@@ -6,6 +6,7 @@ option(MDNPG_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(MDNPG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MDNPG_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(MDNPG_BUILD_BENCHMARKS "Build the benchmarks (needs libbenchmark-dev)" ${PROJECT_IS_TOP_LEVEL})
+option(MDNPG_FUZZ "Build the fuzz harnesses of tests/fuzz as libFuzzer binaries (clang, with MDNPG_SANITIZE)" OFF)
 option(MDNPG_BUILD_PYTHON "Build the Python module mdnpg into build/python (needs pybind11-dev; skipped without)" ${PROJECT_IS_TOP_LEVEL})
 
 # ccache, when installed, makes rebuilds (and builds of other checkouts of the same sources) cheap.

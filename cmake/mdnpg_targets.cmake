@@ -17,6 +17,14 @@ if(MDNPG_SANITIZE)
                          $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   target_link_options(mdnpg_sanitize INTERFACE -fsanitize=address,undefined)
 endif()
+# Fuzzing (tests/fuzz): every object carries libFuzzer's coverage instrumentation; the harnesses
+# link the fuzzer's main. Clang only, with the sanitizers.
+if(MDNPG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT MDNPG_SANITIZE)
+    message(FATAL_ERROR "MDNPG_FUZZ needs clang (CXX=clang++-14) and MDNPG_SANITIZE=ON (cmake --preset fuzz)")
+  endif()
+  target_compile_options(mdnpg_sanitize INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 
 # Both are exported with the libraries (a static library's private link dependencies are part of
 # its export): an installed sanitized build still links the sanitizer runtimes into consumers,

@@ -43,6 +43,7 @@ if(VERIFY_TESTS)
 endif()
 
 add_subdirectory(cli)
+add_subdirectory(fuzz)
 add_subdirectory(python)
 
 # Source-shape limits of the repository (no source file over 700 lines, no function over 120),

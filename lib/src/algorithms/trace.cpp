@@ -218,7 +218,10 @@ std::size_t read_header(const std::string& all, const std::string& path, Trace& 
 Trace read_trace(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InvalidInput(path, "trace file", "", "cannot be opened", "an existing, readable file");
-  std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  return parse_trace(std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>()), path);
+}
+
+Trace parse_trace(const std::string& all, const std::string& path) {
   if (all.size() < 12 || std::memcmp(all.data(), kMagic, 8) != 0)
     throw InvalidInput(path, "trace header", "[byte 0]", "not MDNPGTR1", "an mdnpg trace file");
   Trace t;

@@ -107,13 +107,12 @@ std::vector<double> apply_preconditioner_tabular(const tabular::PolicyTable<doub
     const double cs = c[static_cast<std::size_t>(s)];
     if (o.kind == PreconditionerKind::FisherDamped) {
       // (E - c p p^T)^{-1} y = E^{-1} y + c (p.E^{-1} y) / (1 - c p.E^{-1} p) E^{-1} p, E = diag(c p + eps).
-      double pEy = 0, pEp = 0;
+      double pEy = 0;
       for (std::size_t a = 0; a < uA; ++a) {
         const double e = cs * p[a] + o.damping;
         Einv_y[a] = ys[a] / e;
         Einv_p[a] = p[a] / e;
         pEy += p[a] * Einv_y[a];
-        pEp += p[a] * Einv_p[a];
       }
       // The denominator 1 - c p.E^{-1} p = sum_a p_a (1 - c p_a / (c p_a + eps))
       //                                 = sum_a p_a eps / (c p_a + eps) > 0, summed in that form

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 
@@ -180,8 +181,13 @@ MatrixFile read_matrix_file(const std::string& path) {
 }
 
 Graph read_edge_list(const std::string& path, int num_agents) {
-  std::ifstream f(path);
+  std::ifstream f(path, std::ios::binary);
   if (!f) throw InvalidInput(path, "file", "", path, "a readable file");
+  return parse_edge_list(std::string(std::istreambuf_iterator<char>(f), {}), path, num_agents);
+}
+
+Graph parse_edge_list(const std::string& text, const std::string& path, int num_agents) {
+  std::istringstream f(text);
   std::vector<std::pair<int, int>> edges;
   std::string line;
   long long lineno = 0;
@@ -195,10 +201,10 @@ Graph read_edge_list(const std::string& path, int num_agents) {
     std::string rest;
     if (!(is >> std::ws) || is.eof()) continue;  // blank or comment-only line
     if (!(is >> i >> j) || (is >> rest) || i < 0 || j < 0 || i >= (1LL << 30) || j >= (1LL << 30))
-      throw InvalidInput(path, "line", format_index({lineno}), "\"" + body + "\"",
+      throw InvalidInput(path, "line", format_index({lineno}), "\"" + printable(body.substr(0, 80)) + "\"",
                          "two integers \"i j\" with 0 <= i, j < 2^30 (0-based agents; '#' starts a comment)");
     if (num_agents > 0 && (i >= num_agents || j >= num_agents))
-      throw InvalidInput(path, "line", format_index({lineno}), "\"" + body + "\"",
+      throw InvalidInput(path, "line", format_index({lineno}), "\"" + printable(body.substr(0, 80)) + "\"",
                          "0 <= i, j < n = " + std::to_string(num_agents) + " (--agents)");
     edges.emplace_back(static_cast<int>(i), static_cast<int>(j));
     max_end = std::max<int>(max_end, static_cast<int>(std::max(i, j)));

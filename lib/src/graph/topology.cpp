@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "mdnpg/tabular/error.hpp"
+#include "mdnpg/tabular/memory.hpp"
 #include "mdnpg/tabular/random.hpp"
 
 namespace mdnpg::graph {
@@ -28,6 +29,10 @@ std::string join(const std::vector<std::string>& names) {
 
 Graph Graph::from_edges(int n, std::span<const std::pair<int, int>> edges, const std::string& source) {
   require(n >= 0, source, "n", n, "n >= 0");
+  // CSR: n + 1 offsets and 2 |E| neighbour entries (a 10-byte edge list naming agent 2^30 - 1
+  // would otherwise ask for 8 GiB of offsets).
+  require_memory(source, 8.0 * (n + 1.0) + 8.0 * static_cast<double>(edges.size()),
+                 "8 bytes per agent and per edge end, n = " + std::to_string(n));
   Graph g;
   g.n_ = n;
   const auto un = static_cast<std::size_t>(n);

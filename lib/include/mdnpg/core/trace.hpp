@@ -72,6 +72,8 @@ struct Trace {
 /// magic, a malformed header or a block whose checksum fails; a file cut inside the last block
 /// (an interrupted run) reads as complete = false up to the last verified block.
 Trace read_trace(const std::string& path);
+/// The same from the file's bytes (path names the origin in messages).
+Trace parse_trace(const std::string& bytes, const std::string& path);
 
 /// CSV of the summary columns, with the configuration as a comment line.
 std::string trace_to_csv(const Trace& t);

@@ -35,6 +35,8 @@ MatrixFile parse_matrix_json(const nlohmann::json& doc, const std::string& sourc
 /// Edge list: one "i j" pair per line (0-based; blank lines and text after '#' ignored).
 /// n = num_agents if > 0 (ends must be < n), else 1 + the largest end.
 Graph read_edge_list(const std::string& path, int num_agents = 0);
+/// The same from the file's text (source names it in messages).
+Graph parse_edge_list(const std::string& text, const std::string& source, int num_agents = 0);
 
 /// {"W": dense} for n <= dense_limit, else {"num_agents": n, "W_sparse": [[i, j, w], ...]}
 /// (both readable by read_matrix_file). Doubles are written to round-trip.

@@ -1,0 +1,22 @@
+# The fuzz harnesses of every reader (README.md here). With MDNPG_FUZZ (clang, sanitizers on) each
+# is a libFuzzer binary; otherwise the same harness is linked with replay_main.cpp. Either way
+# fuzz.corpus.<name> runs it once on every input of corpus/<name> (the seeds and every past
+# finding), so a reader that regresses on one of them fails the suite in every build.
+set(MDNPG_FUZZ_HARNESSES
+    "model_json=mdnpg::tabular" "cassandra=mdnpg::tabular" "theta=mdnpg::tabular"
+    "matrix=mdnpg::core" "edge_list=mdnpg::core" "trace=mdnpg::core"
+    "rate_cell=mdnpg::verify" "report_inputs=mdnpg::reports")
+foreach(entry ${MDNPG_FUZZ_HARNESSES})
+  string(REPLACE "=" ";" parts ${entry})
+  list(GET parts 0 name)
+  list(GET parts 1 dep)
+  if(MDNPG_FUZZ)
+    add_executable(fuzz_${name} fuzz_${name}.cpp)
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(fuzz_${name} fuzz_${name}.cpp replay_main.cpp)
+  endif()
+  target_link_libraries(fuzz_${name} PRIVATE ${dep} mdnpg_warnings)
+  add_test(NAME fuzz.corpus.${name} COMMAND fuzz_${name} -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  set_tests_properties(fuzz.corpus.${name} PROPERTIES LABELS fuzz TIMEOUT 300)
+endforeach()
