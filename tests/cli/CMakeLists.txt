@@ -5,6 +5,10 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(t ${CLI_TESTS})
   get_filename_component(name ${t} NAME_WE)
+  # The browser test checks the HTML, not memory safety: the release build runs it once.
+  if(MDNPG_SANITIZE AND name STREQUAL "test_report_browser")
+    continue()
+  endif()
   add_test(NAME cli.${name}
            COMMAND ${Python3_EXECUTABLE} ${t} $<TARGET_FILE:mdnpg> ${PROJECT_SOURCE_DIR}/tests/data/reference)
   set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 600)
