@@ -5,7 +5,7 @@ set -euo pipefail
 pkgs=(cmake g++ make python3 libeigen3-dev libboost-dev libspectra-dev nlohmann-json3-dev
       libcli11-dev libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev gnuplot-nox
       pybind11-dev python3-dev python3-numpy python3-pytest
-      clang-14 libfuzzer-14-dev libclang-rt-14-dev chromium)
+      clang-14 libfuzzer-14-dev libclang-rt-14-dev chromium python3-hypothesis)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

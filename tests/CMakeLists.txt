@@ -22,9 +22,16 @@ if(LIB_TESTS)
   mdnpg_add_test(lib_tests SOURCES ${LIB_TESTS} DEPS mdnpg::core LABELS unit)
 endif()
 
+# mdnpg::testing: the installed generators for property tests (lib/include/mdnpg/testing/), header
+# only, with RapidCheck; the package config defines it for consumers that have rapidcheck.
+add_library(mdnpg_testing INTERFACE)
+target_link_libraries(mdnpg_testing INTERFACE mdnpg::core rapidcheck)
+add_library(mdnpg::testing ALIAS mdnpg_testing)
+
 file(GLOB PROPERTY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/properties/*_test.cpp)
 if(PROPERTY_TESTS)
-  mdnpg_add_test(property_tests SOURCES ${PROPERTY_TESTS} DEPS mdnpg::proofs_checks mdnpg::core mdnpg::tabular LABELS property)
+  mdnpg_add_test(property_tests SOURCES ${PROPERTY_TESTS} DEPS mdnpg::proofs_checks mdnpg::testing mdnpg::tabular
+                 LABELS property)
 endif()
 
 file(GLOB CHECK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/proofs_checks/*_test.cpp)

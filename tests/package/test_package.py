@@ -60,6 +60,14 @@ with tempfile.TemporaryDirectory() as tmp:
         # The Jacobi SVD of a 5 x 5 matrix is backward stable: 64 u covers its error here.
         check("the consumer's rho equals the ring's closed form",
               abs(float(got.get("rho", "nan")) - rho) <= 64 * 2.0 ** -53, f"{got.get('rho')} vs {rho}")
+    # The installed generators (mdnpg::testing; rapidcheck is installed by .ci/setup.sh).
+    prop = os.path.join(out, "consumer_property")
+    check("the consumer's property test with the installed generators builds", os.path.exists(prop))
+    if os.path.exists(prop):
+        p = sh(prop)
+        check("the user's property holds and the false lemma is refuted",
+              p.returncode == 0 and "property holds" in p.stdout and "false_lemma refuted" in p.stdout,
+              p.stdout[-800:] + p.stderr[-500:])
     p = configure(os.path.join(tmp, "wrong-version"), "-DMDNPG_WANT_VERSION=99.0")
     check("negative control: a version the package lacks is refused", p.returncode != 0 and "99.0" in (p.stdout + p.stderr),
           p.stdout[-800:])

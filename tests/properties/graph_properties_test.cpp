@@ -16,6 +16,7 @@
 #include <set>
 
 #include "mdnpg/core/graph.hpp"
+#include "mdnpg/testing/generators.hpp"
 #include "mdnpg/tabular/error.hpp"
 
 namespace mdnpg::graph {
@@ -36,17 +37,9 @@ constexpr double kU = tol::kUnitRoundoff;
 // ------------------------------------------------------------------------------------------
 // Generators.
 
-/// Edges on n vertices; with `connected`, a random spanning tree (parent of i in [0, i)) first.
+/// The installed generator (mdnpg/testing/generators.hpp), in this file's argument order.
 rc::Gen<Graph> gen_graph(int max_n, bool connected, int min_n = 1) {
-  return rc::gen::exec([=] {
-    const int n = *rc::gen::inRange(min_n, max_n + 1);
-    std::vector<std::pair<int, int>> e;
-    if (connected)
-      for (int i = 1; i < n; ++i) e.emplace_back(*rc::gen::inRange(0, i), i);
-    const int extra = *rc::gen::inRange(0, n * (n - 1) / 2 + 1);
-    for (int k = 0; k < extra; ++k) e.emplace_back(*rc::gen::inRange(0, n), *rc::gen::inRange(0, n));
-    return Graph::from_edges(n, e);
-  });
+  return testing::gen_graph({.min_agents = min_n, .max_agents = max_n, .connected = connected});
 }
 
 rc::Gen<WeightScheme> gen_scheme(bool allow_best_constant) {

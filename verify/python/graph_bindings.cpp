@@ -122,6 +122,16 @@ void register_graph(py::module_& m) {
       "released code's scheme (max-degree). rows/cols (grid, torus), left (bipartite),\n"
       "edge_probability (erdos-renyi), radius (random-geometric), seed, connected (resample until\n"
       "connected, at most max_attempts) as in `mdnpg graph`.");
+  g.def(
+      "mixing_matrix",
+      [](int n, const std::vector<std::pair<int, int>>& edges, const std::string& weights) {
+        return dense_array(mixing_matrix(Graph::from_edges(n, edges, "mixing_matrix()"),
+                                         parse_weight_scheme(weights, "mixing_matrix()")));
+      },
+      py::arg("n"), py::arg("edges"), py::arg("weights") = "metropolis", Guard(),
+      "The mixing matrix W (numpy, n x n) of the graph on n agents with these undirected edges\n"
+      "(pairs (i, j), 0-based; repeats and self-loops ignored) under a weight scheme\n"
+      "(weight_schemes(); default 'metropolis': symmetric and doubly stochastic on any graph).");
   g.def("topology_names", &topology_names, "The names topology() accepts.");
   g.def("weight_schemes", &weight_scheme_names, "The weight schemes topology() accepts.");
   g.def("_analyze_json", &analyze_json, py::arg("W"), py::arg("engine") = "auto", py::arg("seed") = 0,

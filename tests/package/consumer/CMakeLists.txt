@@ -7,3 +7,8 @@ set(MDNPG_WANT_VERSION "" CACHE STRING "version to ask find_package for")
 find_package(mdnpg ${MDNPG_WANT_VERSION} CONFIG REQUIRED)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE mdnpg::core)
+# The property-test generators, when the package found rapidcheck.
+if(TARGET mdnpg::testing)
+  add_executable(consumer_property property.cpp)
+  target_link_libraries(consumer_property PRIVATE mdnpg::testing)
+endif()

@@ -2,16 +2,17 @@
 
     rho(W)                          ||W - 11^T/n||_2 (eq. `def rho`), Jacobi SVD
     topology(name, n, weights=None) W of a named topology with a weight scheme (numpy n x n)
+    mixing_matrix(n, edges, weights="metropolis")  W of the graph with these edges
     analyze(W)                      the report of `mdnpg graph --matrix W.json --json`, as a dict
     topology_names(), weight_schemes()
 """
 
 import json as _json
 
-from mdnpg._mdnpg.graph import rho, topology, topology_names, weight_schemes
+from mdnpg._mdnpg.graph import mixing_matrix, rho, topology, topology_names, weight_schemes
 from mdnpg._mdnpg.graph import _analyze_json
 
-__all__ = ["rho", "topology", "analyze", "topology_names", "weight_schemes"]
+__all__ = ["rho", "topology", "mixing_matrix", "analyze", "topology_names", "weight_schemes"]
 
 
 def analyze(W, engine="auto", seed=0, contraction_steps=50, tol=1e-10):
