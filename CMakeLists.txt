@@ -59,11 +59,19 @@ add_subdirectory(reports)
 install(TARGETS mdnpg RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 mdnpg_install_package()
 
+# The test suite needs GoogleTest and RapidCheck (bash .ci/setup.sh --tests). Without them the
+# program and the libraries still configure and build (the Quick start's first command installs
+# only what the main job needs); ctest then finds no test and fails, saying so.
 if(MDNPG_BUILD_TESTS)
-  find_package(GTest 1.12 REQUIRED)
-  find_package(rapidcheck CONFIG REQUIRED)
-  enable_testing()
-  add_subdirectory(tests)
+  find_package(GTest 1.12)
+  find_package(rapidcheck CONFIG QUIET)
+  if(GTest_FOUND AND rapidcheck_FOUND)
+    enable_testing()
+    add_subdirectory(tests)
+  else()
+    message(WARNING "GoogleTest or RapidCheck not found: the test suite is not configured "
+                    "(bash .ci/setup.sh --tests installs libgtest-dev, libgmock-dev, librapidcheck-dev)")
+  endif()
 endif()
 
 if(MDNPG_BUILD_BENCHMARKS)

@@ -5,8 +5,12 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(t ${CLI_TESTS})
   get_filename_component(name ${t} NAME_WE)
-  # The browser test checks the HTML, not memory safety: the release build runs it once.
-  if(MDNPG_SANITIZE AND name STREQUAL "test_report_browser")
+  # The browser test checks the HTML, not memory safety: the release build runs it once. The
+  # golden digests pin the release toolchain's bytes (g++ -O3): the sanitizer build (clang -O1)
+  # computes a few values differently in the last bits (e.g. a libm call g++ folds at compile time
+  # with MPFR), and a sampled run amplifies that (lemma6a's worst witness moves from 21.150 to
+  # 21.386), so its outputs are reproducible run to run but not the release build's bytes.
+  if(MDNPG_SANITIZE AND (name STREQUAL "test_report_browser" OR name STREQUAL "test_golden_outputs"))
     continue()
   endif()
   add_test(NAME cli.${name}

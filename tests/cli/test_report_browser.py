@@ -71,7 +71,7 @@ def probe(exe, html, folder, name):
 
 
 exe = chromium()
-check("chromium is installed (bash .ci/setup.sh installs Debian's chromium)", exe is not None)
+check("chromium is installed (bash .ci/setup.sh --tests installs Debian's chromium)", exe is not None)
 if exe:
     tmp = tempfile.mkdtemp(prefix="mdnpg-browser-")
     rc, out, err = run("verify", "--quick", "--out", tmp, timeout=1200)

@@ -5,8 +5,14 @@
 #include "mdnpg/verify/rate_io.hpp"
 
 MDNPG_FUZZ_TARGET({
+  nlohmann::json j;
   try {
-    mdnpg::verify::cell_from_json(mdnpg::parse_json_limited(in, "cell.json"));
+    j = mdnpg::parse_json_limited(in, "cell.json");
+  } catch (const nlohmann::json::exception&) {
+    return 0;  // not JSON: the sweep's read_cell treats the cell as unfinished and runs it again
+  }
+  try {
+    mdnpg::verify::cell_from_json(j);
   } catch (const mdnpg::reports::ReportInputError&) {
   }
 })

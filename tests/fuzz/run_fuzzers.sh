@@ -18,7 +18,8 @@ jobs=${4:-1}
 harnesses=(model_json cassandra theta matrix edge_list trace rate_cell report_inputs)
 for h in "${harnesses[@]}"; do
   [[ -x $build/bin/fuzz_$h ]] || { echo "run_fuzzers: $build/bin/fuzz_$h missing (cmake --preset asan)" >&2; exit 2; }
-  "$build/bin/fuzz_$h" -help=1 2>&1 | grep -q "max_total_time" ||
+  help=$("$build/bin/fuzz_$h" -help=1 2>&1 || true)
+  [[ $help == *max_total_time* ]] ||
     { echo "run_fuzzers: $build/bin/fuzz_$h is not a libFuzzer binary (build with MDNPG_FUZZ=ON)" >&2; exit 2; }
 done
 rm -rf "$out" && mkdir -p "$out"

@@ -60,7 +60,7 @@ with tempfile.TemporaryDirectory() as tmp:
         # The Jacobi SVD of a 5 x 5 matrix is backward stable: 64 u covers its error here.
         check("the consumer's rho equals the ring's closed form",
               abs(float(got.get("rho", "nan")) - rho) <= 64 * 2.0 ** -53, f"{got.get('rho')} vs {rho}")
-    # The installed generators (mdnpg::testing; rapidcheck is installed by .ci/setup.sh).
+    # The installed generators (mdnpg::testing; rapidcheck is installed by .ci/setup.sh --tests).
     prop = os.path.join(out, "consumer_property")
     check("the consumer's property test with the installed generators builds", os.path.exists(prop))
     if os.path.exists(prop):

@@ -1,7 +1,7 @@
 # The Python package `mdnpg` (pybind11): <build>/python/mdnpg/ holds the package files of
 # verify/python/mdnpg/ and the extension _mdnpg, so `PYTHONPATH=build/python python3 -c "import mdnpg"`
 # works after `cmake --build --preset release`. Optional: without pybind11 (or the Python
-# headers) the module is skipped with a message, never an error; .ci/setup.sh installs
+# headers) the module is skipped with a message, never an error; .ci/setup.sh --tests installs
 # pybind11-dev, python3-dev, python3-numpy and python3-pytest, so CI always builds it.
 #
 # The interpreter: Debian's /usr/bin/python3, the one its python3-numpy and python3-pytest serve,

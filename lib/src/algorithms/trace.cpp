@@ -251,7 +251,11 @@ Trace parse_trace(const std::string& all, const std::string& path) {
       if (sum != fnv1a(p, slen))
         throw InvalidInput(path, "trace status", "[byte " + std::to_string(pos) + "]", "checksum mismatch",
                            "an intact block (the file is corrupted)");
-      t.status = status_from_json(parse_json_limited(std::string(p, slen), path), path);
+      try {
+        t.status = status_from_json(parse_json_limited(std::string(p, slen), path), path);
+      } catch (const nlohmann::json::exception& e) {
+        throw InvalidInput(path, "trace status", "[byte " + std::to_string(pos) + "]", e.what(), "a status JSON");
+      }
       pos += 8 + static_cast<std::size_t>(slen) + 8;
       continue;
     }

@@ -52,13 +52,10 @@ Eigen::MatrixXd dense_from_json(const json& a, const std::string& source, const 
   return W;
 }
 
-json parse_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InvalidInput(path, "file", "", path, "a readable file");
-  std::stringstream ss;
-  ss << f.rdbuf();
+/// The JSON of a W file, syntax errors as InvalidInput.
+json parse_text(const std::string& text, const std::string& path) {
   try {
-    return parse_json_limited(ss.str(), path);
+    return parse_json_limited(text, path);
   } catch (const json::out_of_range& e) {
     // nlohmann reports an overflowing number (1e999) here.
     throw InvalidInput(path, "number", "", e.what(), "a finite number (a weight must be finite)");
@@ -172,7 +169,13 @@ MatrixFile parse_matrix_json(const json& doc, const std::string& source) {
 }
 
 MatrixFile read_matrix_file(const std::string& path) {
-  const json doc = parse_file(path);
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InvalidInput(path, "file", "", path, "a readable file");
+  return parse_matrix_text(std::string(std::istreambuf_iterator<char>(f), {}), path);
+}
+
+MatrixFile parse_matrix_text(const std::string& text, const std::string& path) {
+  const json doc = parse_text(text, path);
   try {
     return parse_matrix_json(doc, path);
   } catch (const InvalidInput& e) {

@@ -29,6 +29,8 @@ struct MatrixFile {
 /// non-number or non-finite entry (JSON has no NaN/Infinity; 1e999 overflows), or bad shapes.
 /// Negative entries are read (validation.nonnegative says so); the caller decides.
 MatrixFile read_matrix_file(const std::string& path);
+/// The same from the file's text (path names it in messages).
+MatrixFile parse_matrix_text(const std::string& text, const std::string& path);
 /// The same from an already parsed document (source names the origin in messages).
 MatrixFile parse_matrix_json(const nlohmann::json& doc, const std::string& source);
 
