@@ -144,7 +144,11 @@ class Parser {
     }
     int n = 0;
     names[k.text] = n++;
-    while (p_ < t_.size() && !is_keyword(p_)) names[t_[p_++].text] = n++;
+    while (p_ < t_.size() && !is_keyword(p_)) {
+      if (n >= 100000) fail(t_[p_], field, "a count in 1..100000 or a list of at most 100000 names");
+      if (!names.emplace(t_[p_].text, n++).second) fail(t_[p_], field, "distinct names");
+      ++p_;
+    }
     return n;
   }
   // Indices an id stands for: a number, a name, or '*' (all).
@@ -192,8 +196,12 @@ class Parser {
       else
         fail(v, "values", "'reward' or 'cost'");
     } else if (key == "states") {
+      // Once only: the names, T, R and rho0 are sized by the first declaration (a fuzz finding:
+      // a second "states:" left names whose indices the new count did not cover).
+      if (S_ != 0) fail(kw, "states", "declared once");
       S_ = count_or_names("states", snames_);
     } else if (key == "actions") {
+      if (A_ != 0) fail(kw, "actions", "declared once");
       A_ = count_or_names("actions", anames_);
     } else if (key == "observations" || key == "O") {
       fail(kw, key, "an MDP file (observations belong to POMDPs)");

@@ -13,16 +13,16 @@
 #include "mdnpg/tabular/memory.hpp"
 
 /// The harness body, with the input as `in` (a std::string of the bytes).
-#define MDNPG_FUZZ_TARGET(...)                                                        \
-  extern "C" int LLVMFuzzerInitialize(int*, char***) {                                \
-    mdnpg::set_memory_limit(std::uint64_t{256} << 20); /* well under -rss_limit_mb */ \
-    return 0;                                                                         \
-  }                                                                                   \
-  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) { \
-    const std::string in(reinterpret_cast<const char*>(data), size);                  \
-    try {                                                                             \
-      __VA_ARGS__                                                                     \
-    } catch (const mdnpg::InvalidInput&) {                                            \
-    }                                                                                 \
-    return 0;                                                                         \
+#define MDNPG_FUZZ_TARGET(...)                                                         \
+  extern "C" int LLVMFuzzerInitialize(int*, char***) {                                 \
+    mdnpg::set_memory_limit(std::uint64_t{32} << 20); /* inputs stay small and fast */ \
+    return 0;                                                                          \
+  }                                                                                    \
+  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {  \
+    const std::string in(reinterpret_cast<const char*>(data), size);                   \
+    try {                                                                              \
+      __VA_ARGS__                                                                      \
+    } catch (const mdnpg::InvalidInput&) {                                             \
+    }                                                                                  \
+    return 0;                                                                          \
   }

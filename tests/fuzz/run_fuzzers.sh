@@ -27,7 +27,7 @@ rm -rf "$out" && mkdir -p "$out"
 run_one() {
   local h=$1 dir="$out/$1"
   mkdir -p "$dir/new"
-  # -rss_limit_mb: the harnesses set the project's --max-memory to 256 MiB, so 2 GiB is exhaustion.
+  # -rss_limit_mb: the harnesses set the project's --max-memory to 32 MiB, so 2 GiB is exhaustion.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$build/bin/fuzz_$h" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$dir/" "$dir/new" "tests/fuzz/corpus/$h" > "$dir/log.txt" 2>&1 || true

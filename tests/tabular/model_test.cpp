@@ -183,6 +183,11 @@ TEST(CassandraTest, ErrorsNameTheLine) {
     }
   };
   expect_line("discount: 0.9\nstates: 2\nactions: 1\nT: 0 : 0 : 5 1\n", "line 4", "an index in 0..1");
+  // Fuzz findings (tests/fuzz/corpus/cassandra/finding-*): a second declaration of the states
+  // (the names of the first outlived it: a heap overflow at start:), repeated names.
+  expect_line("discount: 1\nvalues: cost\nstates: count\nstates: 1\nactions: 1\nstart: 1\n", "line 4", "declared once");
+  expect_line("discount: 0.9\nstates: 2\nactions: 1\nactions: 2\n", "line 4", "declared once");
+  expect_line("discount: 0.9\nstates: a b a\nactions: 1\n", "line 2", "distinct names");
   expect_line("discount: 0.9\nstates: 2\nactions: 1\nT: 0 : 0 : 1 abc\n", "line 4", "a number");
   expect_line("discount: 0.9\nstates: 2\nactions: 1\nT: 0 identity\nobservations: 2\n", "line 5", "observations");
   expect_line("states: 2\nactions: 1\nT: 0 identity\n", "discount", "required");

@@ -29,10 +29,11 @@ std::string join(const std::vector<std::string>& names) {
 
 Graph Graph::from_edges(int n, std::span<const std::pair<int, int>> edges, const std::string& source) {
   require(n >= 0, source, "n", n, "n >= 0");
-  // CSR: n + 1 offsets and 2 |E| neighbour entries (a 10-byte edge list naming agent 2^30 - 1
-  // would otherwise ask for 8 GiB of offsets).
-  require_memory(source, 8.0 * (n + 1.0) + 8.0 * static_cast<double>(edges.size()),
-                 "8 bytes per agent and per edge end, n = " + std::to_string(n));
+  // The counts, the insertion positions and the CSR offsets (8 bytes each per agent) and 2 |E|
+  // neighbour entries (4 bytes each): a 10-byte edge list naming agent 2^30 - 1 would otherwise
+  // ask for 24 GiB.
+  require_memory(source, 24.0 * (n + 1.0) + 8.0 * static_cast<double>(edges.size()),
+                 "24 bytes per agent and 8 per edge, n = " + std::to_string(n));
   Graph g;
   g.n_ = n;
   const auto un = static_cast<std::size_t>(n);
