@@ -5,6 +5,7 @@
 #include <map>
 
 #include "mdnpg/tabular/error.hpp"
+#include "mdnpg/tabular/memory.hpp"
 #include "mdnpg/tabular/model_io.hpp"
 #include "mdnpg/tabular/tolerance.hpp"
 
@@ -170,6 +171,10 @@ class Parser {
   void need_sizes(const Token& at, const std::string& field) {
     if (S_ == 0 || A_ == 0) fail(at, field, "states: and actions: declared before T:/R:/start:");
     if (T_.empty()) {
+      // A fuzz finding: "states: 100000" and "actions: 100000" asked for 1e15 entries.
+      require_memory(src_, 20.0 * A_ * S_ * S_,
+                     "the A x S x S transition, reward and line tables, 20 bytes per entry, S = " + std::to_string(S_) +
+                         ", A = " + std::to_string(A_));
       T_.assign(uz(A_) * uz(S_) * uz(S_), 0.0);
       R_.assign(T_.size(), 0.0);
       Tline_.assign(T_.size(), 0);

@@ -188,6 +188,9 @@ TEST(CassandraTest, ErrorsNameTheLine) {
   expect_line("discount: 1\nvalues: cost\nstates: count\nstates: 1\nactions: 1\nstart: 1\n", "line 4", "declared once");
   expect_line("discount: 0.9\nstates: 2\nactions: 1\nactions: 2\n", "line 4", "declared once");
   expect_line("discount: 0.9\nstates: a b a\nactions: 1\n", "line 2", "distinct names");
+  // 1e15 table entries: refused by the memory limit before allocating.
+  EXPECT_THROW(parse_cassandra("discount: 0.9\nstates: 100000\nactions: 100000\nT: 0 : 0 : 0 1\n", "big.mdp", 3),
+               InvalidInput);
   expect_line("discount: 0.9\nstates: 2\nactions: 1\nT: 0 : 0 : 1 abc\n", "line 4", "a number");
   expect_line("discount: 0.9\nstates: 2\nactions: 1\nT: 0 identity\nobservations: 2\n", "line 5", "observations");
   expect_line("states: 2\nactions: 1\nT: 0 identity\n", "discount", "required");
