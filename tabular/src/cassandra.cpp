@@ -94,6 +94,9 @@ class Parser {
       for (int a = 0; a < A_; ++a)
         for (int t = 0; t < S_; ++t) {
           const double r = R_[idx(a, s, t)];
+          // Zero-probability entries are not stored (the builder drops them): passing only the
+          // others keeps a dense table of a large sparse model linear in its nonzeros.
+          if (T_[idx(a, s, t)] == 0.0 && std::isfinite(r)) continue;
           b.add(s, a, t, T_[idx(a, s, t)], cost_ ? -r : r);
         }
     if (horizon_ < 1)

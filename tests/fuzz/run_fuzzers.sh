@@ -24,16 +24,20 @@ for h in "${harnesses[@]}"; do
 done
 rm -rf "$out" && mkdir -p "$out"
 
+# A unit slower than 10 s is a hang, per core: with more harnesses than cores each gets a share,
+# so the per-input limit grows with the oversubscription (JOBS / cores, rounded up).
+cores=$(nproc)
+timeout_s=$((10 * ((jobs + cores - 1) / cores)))
 run_one() {
   local h=$1 dir="$out/$1"
   mkdir -p "$dir/new"
   # -rss_limit_mb: the harnesses set the project's --max-memory to 32 MiB, so 2 GiB is exhaustion.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "$build/bin/fuzz_$h" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+    "$build/bin/fuzz_$h" -max_total_time="$seconds" -timeout="$timeout_s" -rss_limit_mb=2048 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$dir/" "$dir/new" "tests/fuzz/corpus/$h" > "$dir/log.txt" 2>&1 || true
 }
 export -f run_one
-export out build seconds
+export out build seconds timeout_s
 printf '%s\n' "${harnesses[@]}" | xargs -P "$jobs" -I{} bash -c 'run_one {}'
 
 status=0
