@@ -6,6 +6,7 @@
 
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/json_input.hpp"
+#include "mdnpg/tabular/model_io.hpp"
 
 namespace mdnpg::core {
 namespace {
@@ -215,11 +216,7 @@ std::size_t read_header(const std::string& all, const std::string& path, Trace& 
 }
 }  // namespace
 
-Trace read_trace(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InvalidInput(path, "trace file", "", "cannot be opened", "an existing, readable file");
-  return parse_trace(std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>()), path);
-}
+Trace read_trace(const std::string& path) { return parse_trace(tabular::read_text_file(path), path); }
 
 Trace parse_trace(const std::string& all, const std::string& path) {
   if (all.size() < 12 || std::memcmp(all.data(), kMagic, 8) != 0)

@@ -2,13 +2,12 @@
 #include "mdnpg/core/graph/io.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <iterator>
 #include <set>
 #include <sstream>
 
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/json_input.hpp"
+#include "mdnpg/tabular/model_io.hpp"
 
 namespace mdnpg::graph {
 namespace {
@@ -168,11 +167,7 @@ MatrixFile parse_matrix_json(const json& doc, const std::string& source) {
   return f;
 }
 
-MatrixFile read_matrix_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InvalidInput(path, "file", "", path, "a readable file");
-  return parse_matrix_text(std::string(std::istreambuf_iterator<char>(f), {}), path);
-}
+MatrixFile read_matrix_file(const std::string& path) { return parse_matrix_text(tabular::read_text_file(path), path); }
 
 MatrixFile parse_matrix_text(const std::string& text, const std::string& path) {
   const json doc = parse_text(text, path);
@@ -184,9 +179,7 @@ MatrixFile parse_matrix_text(const std::string& text, const std::string& path) {
 }
 
 Graph read_edge_list(const std::string& path, int num_agents) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InvalidInput(path, "file", "", path, "a readable file");
-  return parse_edge_list(std::string(std::istreambuf_iterator<char>(f), {}), path, num_agents);
+  return parse_edge_list(tabular::read_text_file(path), path, num_agents);
 }
 
 Graph parse_edge_list(const std::string& text, const std::string& path, int num_agents) {
