@@ -15,7 +15,10 @@ option(MDNPG_CCACHE "Use ccache as the compiler launcher when it is installed" O
 if(MDNPG_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(MDNPG_CCACHE_PROGRAM ccache)
   if(MDNPG_CCACHE_PROGRAM)
-    set(CMAKE_CXX_COMPILER_LAUNCHER ${MDNPG_CCACHE_PROGRAM})
+    # The sloppiness ccache's manual asks for with precompiled headers (MDNPG_PCH, cmake/mdnpg_targets.cmake);
+    # without it every source using the PCH bypasses the cache.
+    set(CMAKE_CXX_COMPILER_LAUNCHER
+        env CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime ${MDNPG_CCACHE_PROGRAM})
   endif()
 endif()
 

@@ -9,6 +9,7 @@ function(mdnpg_add_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} rapidcheck rapidcheck_gtest GTest::gtest GTest::gtest_main
                         mdnpg_warnings mdnpg_sanitize)
+  mdnpg_precompile(${name} TESTS DEPS ${ARG_DEPS})
   target_compile_definitions(${name} PRIVATE
     MDNPG_REFERENCE_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/reference")
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)

@@ -10,3 +10,4 @@ mdnpg_add_library(mdnpg_verify verify
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(mdnpg ${CLI_SOURCES})
 target_link_libraries(mdnpg PRIVATE mdnpg::verify mdnpg::reports CLI11::CLI11 mdnpg_warnings)
+mdnpg_precompile(mdnpg DEPS mdnpg::verify)

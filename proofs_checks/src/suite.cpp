@@ -36,9 +36,41 @@ std::string params(const core::MdnpgOptions& o) {
 
 }  // namespace
 
-SuiteContext make_suite(const std::string& suite, std::uint64_t seed) {
+namespace {
+void require_suite_name(const std::string& suite) {
   if (suite != "quick" && suite != "default" && suite != "full")
     throw InvalidInput("options", "--suite", "", suite, "one of quick, default, full");
+}
+}  // namespace
+
+SuiteContext make_user_suite(const std::string& suite, std::uint64_t seed, const core::AgentModels& models,
+                             const Eigen::MatrixXd& W, const std::string& description) {
+  require_suite_name(suite);
+  SuiteContext ctx;
+  ctx.suite = suite;
+  ctx.seed = seed;
+  core::MdnpgOptions o;
+  o.iterations = suite == "quick" ? 8 : suite == "full" ? 60 : 25;
+  o.step_size = 0.05;
+  o.preconditioner.damping = 0.1;
+  o.seed = seed;
+  const std::vector<double> theta0(static_cast<std::size_t>(models.parametrization->num_params()), 0.0);
+  ctx.runs.push_back(make_run_instance(models, W, o, theta0, description + ", " + params(o)));
+  const int R = suite == "quick" ? 8 : suite == "full" ? 100 : 30;
+  Ensemble e;
+  auto oe = o;
+  oe.iterations = suite == "quick" ? 6 : 12;
+  e.description = description + ", " + params(oe) + " (root), R=" + std::to_string(R);
+  for (int k = 0; k < R; ++k) {
+    oe.seed = derive_seed(seed, 1000 + static_cast<std::uint64_t>(k));
+    e.runs.push_back(make_run_instance(models, W, oe, theta0, description + ", " + params(oe)));
+  }
+  ctx.ensembles.push_back(std::move(e));
+  return ctx;
+}
+
+SuiteContext make_suite(const std::string& suite, std::uint64_t seed) {
+  require_suite_name(suite);
   SuiteContext ctx;
   ctx.suite = suite;
   ctx.seed = seed;

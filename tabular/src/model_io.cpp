@@ -157,6 +157,59 @@ TabularMdp parse_mdp_json(const std::string& text, const std::string& source) {
 
 TabularMdp read_mdp_json(const std::string& path) { return parse_mdp_json(read_text_file(path), path); }
 
+CollaborativeModel parse_collaborative_json(const std::string& text, const std::string& source) {
+  const json root = parse_json(text, source);
+  const json& format = require(root, "format", source);
+  if (format != "mdnpg-collaborative-1")
+    throw InvalidInput(source, "format", "", brief(format), "\"mdnpg-collaborative-1\"");
+  const json& sizes = require(root, "action_sizes", source);
+  if (!sizes.is_array() || sizes.empty() || sizes.size() > 64)
+    throw InvalidInput(source, "action_sizes", "", brief(sizes), "an array of 1 to 64 action counts A_j >= 1");
+  std::vector<int> action_sizes;
+  long long joint = 1;
+  for (std::size_t j = 0; j < sizes.size(); ++j) {
+    const long long a = integer(sizes[j], source, "action_sizes" + format_index({static_cast<long long>(j)}));
+    if (a < 1 || a > 100'000)
+      throw InvalidInput(source, "action_sizes", format_index({static_cast<long long>(j)}), std::to_string(a),
+                         "1 <= A_j <= 100000");
+    joint *= a;
+    if (joint > 100'000'000)
+      throw InvalidInput(source, "action_sizes", "", "product above 1e8", "prod_j A_j <= 1e8 joint actions");
+    action_sizes.push_back(static_cast<int>(a));
+  }
+  for (const char* key : {"rewards", "sparse_transitions", "num_actions"})
+    if (root.contains(key))
+      throw InvalidInput(source, key, "", "given",
+                         "absent in the collaborative format (agent_rewards holds the rewards, action_sizes the "
+                         "actions, transitions the dense joint dynamics)");
+  const json& rewards = require(root, "agent_rewards", source);
+  if (!rewards.is_array() || rewards.size() != action_sizes.size())
+    throw InvalidInput(source, "agent_rewards", "", brief(rewards),
+                       "an array of one reward table per agent (" + std::to_string(action_sizes.size()) + ")");
+  // Agent i's model: the pinned model with the joint dynamics and rewards r_i, validated by the
+  // pinned reader (every agent parses the same transitions, so their stored entries coincide).
+  json agent = root;
+  agent.erase("format");
+  agent.erase("action_sizes");
+  agent.erase("agent_rewards");
+  agent["num_actions"] = joint;
+  std::vector<TabularMdp> agents;
+  std::vector<std::vector<double>> entry_rewards;
+  for (std::size_t i = 0; i < rewards.size(); ++i) {
+    agent["rewards"] = rewards[i];
+    agents.push_back(
+        parse_mdp_json(agent.dump(), source + " agent_rewards" + format_index({static_cast<long long>(i)})));
+    entry_rewards.push_back(agents.back().entry_rewards());
+  }
+  std::string name = source;
+  if (auto it = root.find("name"); it != root.end() && it->is_string()) name = it->get<std::string>();
+  return CollaborativeModel(agents[0], std::move(action_sizes), std::move(entry_rewards), name);
+}
+
+CollaborativeModel read_collaborative_json(const std::string& path) {
+  return parse_collaborative_json(read_text_file(path), path);
+}
+
 std::string write_mdp_json(const TabularMdp& mdp, int dense_limit) {
   const int S = mdp.num_states(), A = mdp.num_actions();
   json j;

@@ -16,6 +16,7 @@
 #include "mdnpg/proofs_checks/theorem_checks.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/verify/files.hpp"
+#include "run_parts.hpp"
 #include "text_util.hpp"
 
 namespace mdnpg::cli {
@@ -73,6 +74,40 @@ void print_constants(std::ostream& os, const json& c) {
   os << "; run eta=" << c["eta"].get<double>() << (c["eta_inside"].get<bool>() ? " inside" : " outside")
      << ", beta=" << c["beta"].get<double>() << (c["beta_inside"].get<bool>() ? " inside" : " outside") << "\n";
 }
+/// One statement's entry of the --json output.
+json statement_json(const Statement& s, const CheckSummary& sum, const std::string& verdict, const std::string& rerun) {
+  return {{"label", s.label},
+          {"role", to_string(role_of(s))},
+          {"reference", s.reference},
+          {"equation", sum.equation},
+          {"kind", to_string(s.kind)},
+          {"verdict", verdict},
+          {"evaluated", sum.evaluated},
+          {"violations", sum.violations},
+          {"worst_ratio", number(sum.worst_ratio)},
+          {"worst",
+           {{"lhs", number(sum.worst.lhs)},
+            {"rhs", number(sum.worst.rhs)},
+            {"slack", number(sum.worst.slack)},
+            {"tolerance", number(sum.worst.tolerance)},
+            {"ci_low", number(sum.worst.ci_low)},
+            {"ci_high", number(sum.worst.ci_high)},
+            {"samples", sum.worst.samples},
+            {"witness", sum.worst.witness}}},
+          {"rerun", rerun}};
+}
+
+/// The input flags given, as shell words, for the rerun commands (" --models 'my list.json' --matrix W.json").
+std::string input_flags(const CLI::App& app) {
+  std::string s;
+  for (const auto* o : app.get_options())
+    for (const char* flag : {"--mdp", "--cassandra", "--models", "--collaborative", "--matrix", "--edges", "--weights",
+                             "--horizon", "--allow-negative"})
+      if (o->check_name(flag) && o->count() > 0)
+        for (const auto& r : o->results())
+          s += std::string(" ") + flag + (o->get_expected_min() == 0 ? "" : " " + shell_word(r));
+  return s;
+}
 }  // namespace
 
 Command make_check_command() {
@@ -94,6 +129,12 @@ Command make_check_command() {
     app.add_flag("--list", list, "list the statements (label, kind, where in the paper)");
     app.add_flag("--constants", constants,
                  "also print every constant of the Theorem and Corollary per run (global and path-local form)");
+    verify::ModelSources sources;
+    verify::GraphSource graph_source;
+    int horizon = 0;
+    add_user_input_options(app, sources, graph_source);
+    app.add_option("--horizon", horizon, "horizon of --cassandra models (overrides the others' horizon)");
+    app.add_option("--weights", graph_source.weights, "weight scheme of an --edges graph (default uniform)");
     if (!parse_or_help(app, args, out)) return kExitOk;
     if (list) {
       for (const auto& s : statements())
@@ -102,8 +143,18 @@ Command make_check_command() {
     }
     if (!only.empty() && find_statement(only) == nullptr)
       throw InvalidInput("options", "--only", "", printable(only), "a label listed by mdnpg check --list");
-    const auto ctx = make_suite(suite, seed);
+    // The user's instance (verify/user_inputs.hpp) or the built-in suite.
+    const std::string inputs = input_flags(app);
+    SuiteContext ctx;
+    if (sources.given() || graph_source.given()) {
+      const auto u = load_user_instance(sources, graph_source, horizon);
+      ctx =
+          make_user_suite(suite, seed, u.models.models, Eigen::MatrixXd(u.W), u.models.description + " on " + u.graph);
+    } else {
+      ctx = make_suite(suite, seed);
+    }
     json j = {{"suite", suite}, {"seed", seed}, {"statements", json::array()}};
+    if (sources.given()) j["instance"] = ctx.runs.front().description;
     std::ostringstream text, csv;
     csv << "label,role,kind,verdict,evaluated,violations,worst_ratio,worst_lhs,worst_rhs,slack,tolerance,ci_low,ci_"
            "high,samples,"
@@ -132,26 +183,9 @@ Command make_check_command() {
       if (sum.kind == CheckKind::MonteCarloInequality)
         text << " CI(rhs-lhs) [" << sum.worst.ci_low << ", " << sum.worst.ci_high << "], R=" << sum.worst.samples;
       text << " (" << sum.evaluated << " evaluations, " << sum.violations << " violations)\n";
-      j["statements"].push_back({{"label", s.label},
-                                 {"role", to_string(role_of(s))},
-                                 {"reference", s.reference},
-                                 {"equation", sum.equation},
-                                 {"kind", to_string(s.kind)},
-                                 {"verdict", verdict},
-                                 {"evaluated", sum.evaluated},
-                                 {"violations", sum.violations},
-                                 {"worst_ratio", number(sum.worst_ratio)},
-                                 {"worst",
-                                  {{"lhs", number(sum.worst.lhs)},
-                                   {"rhs", number(sum.worst.rhs)},
-                                   {"slack", number(sum.worst.slack)},
-                                   {"tolerance", number(sum.worst.tolerance)},
-                                   {"ci_low", number(sum.worst.ci_low)},
-                                   {"ci_high", number(sum.worst.ci_high)},
-                                   {"samples", sum.worst.samples},
-                                   {"witness", sum.worst.witness}}},
-                                 {"rerun", "mdnpg check --suite " + suite + " --seed " + std::to_string(seed) +
-                                               " --only '" + s.label + "'"}});
+      j["statements"].push_back(statement_json(
+          s, sum, verdict,
+          "mdnpg check --suite " + suite + " --seed " + std::to_string(seed) + inputs + " --only '" + s.label + "'"));
       csv << csv_field(s.label) << ',' << csv_field(to_string(role_of(s))) << ',' << csv_field(to_string(s.kind)) << ','
           << csv_field(verdict) << ',' << sum.evaluated << ',' << sum.violations << ',' << std::setprecision(17)
           << sum.worst_ratio << ',' << sum.worst.lhs << ',' << sum.worst.rhs << ',' << sum.worst.slack << ','

@@ -12,9 +12,23 @@
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/verify/files.hpp"
 #include "mdnpg/verify/rate.hpp"
+#include "run_parts.hpp"
 #include "text_util.hpp"
 
 namespace mdnpg::cli {
+
+namespace {
+/// The rate study's instance: the models and W, described with the digests of every file read.
+std::shared_ptr<const verify::RateUserInstance> rate_instance(UserInstance u) {
+  auto inst = std::make_shared<verify::RateUserInstance>();
+  std::string desc;
+  for (const auto& d : u.models.digests) desc += (desc.empty() ? "" : ", ") + d;
+  inst->description = desc + "; " + u.graph + (u.graph_digest.empty() ? "" : ", " + u.graph_digest);
+  inst->models = std::move(u.models.models);
+  inst->W = std::move(u.W);
+  return inst;
+}
+}  // namespace
 
 Command make_rate_command() {
   Command c;
@@ -64,13 +78,24 @@ Command make_rate_command() {
     app.add_option("--damping", o.damping, "mdnpg: eps of (F + eps I)^-1 (default 0.1)");
     app.add_option("--entropy-weight", o.entropy_weight,
                    "decentralized-pg: lambda (default 0: plain decentralized PG)");
+    verify::ModelSources sources;
+    verify::GraphSource graph_source;
+    add_user_input_options(app, sources, graph_source);
     if (!parse_or_help(app, args, out)) return kExitOk;
+    if (sources.given() || graph_source.given()) {
+      for (const char* flag : {"--states", "--actions", "--branching", "--gamma", "--same-model", "--topologies"})
+        if (app.count(flag))
+          throw InvalidInput("options", flag, "", "given", "not with the user's models and graph (they fix it)");
+      o.user = rate_instance(load_user_instance(sources, graph_source, app.count("--horizon") ? o.horizon : 0));
+      if (!app.count("--agents")) agents = {static_cast<int>(o.user->models.mdps.size())};
+      o.topologies = {"user"};
+    }
     if (quick) {
       const auto q = verify::quick_rate_study();
       o.algorithms = q.algorithms;
-      o.agents = q.agents;
       o.iterations = q.iterations;
-      o.topologies = q.topologies;
+      if (!o.user) o.topologies = q.topologies;
+      if (!o.user) o.agents = q.agents;
       if (!app.count("--seeds")) o.seeds = q.seeds;
     }
     o.schedule = verify::parse_rate_schedule(schedule, "--schedule");

@@ -12,6 +12,7 @@
 #include "mdnpg/tabular/error.hpp"
 #include "parse.hpp"
 #include "run_parts.hpp"
+#include "spec.hpp"
 
 namespace mdnpg::cli {
 namespace {
@@ -23,18 +24,24 @@ core::TraceLevel trace_level(const std::string& name) {
                           : core::TraceLevel::Summary;
 }
 
-int run_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int run_command(const std::vector<std::string>& given_args, std::ostream& out, std::ostream& err) {
+  const auto args = expand_spec("run", given_args);  // --spec FILE: the recorded arguments (spec.hpp)
   RunOptions o;
   CLI::App app{
       "mdnpg run: Algorithm 1 (MDNPG) or a baseline with the real stochastic estimators on exact models.\n"
       "Every gradient in the records is exact (tabular/)."};
   add_run_options(app, o);
+  std::string spec_file;
+  app.add_option("--spec", spec_file,
+                 "rerun a spec or a results file (its \"spec\"): same arguments, inputs checked by SHA-256; "
+                 "only output flags beside it");
   if (!parse_or_help(app, args, out)) return kExitOk;
+  o.spec = make_spec("run", args);
   const auto& entry = run_method_entry(o);
   if (!app.count("--momentum") && (o.env == "gridworld" || o.env == "gridworld-unit"))
     o.method["momentum"] = 0.6;  // fig. singleagent1
-  const auto models = build_models(o, app.count("--horizon") > 0, app.count("--rewards") > 0);
-  const RunGraph g = build_graph(o, static_cast<int>(models.mdps.size()));
+  const auto models = build_models(app, o);
+  const RunGraph g = build_graph(app, o, static_cast<int>(models.mdps.size()));
   const int n = static_cast<int>(g.W.rows());
   const auto method = configure_run(app, o, entry);  // every option the method uses, validated once
   if (!entry.exact_detail && o.trace_level == "exact")

@@ -15,8 +15,9 @@ namespace mdnpg::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;
 inline constexpr int kExitInvalid = 2;
-/// 3 is reserved for a check that found a violation. 4: mdnpg run stopped because a quantity
-/// became non-finite (the results are written, with their "status"; core/run_status.hpp).
+/// 3: a check found a violation (mdnpg audit: the trace disagrees with Algorithm 1). 4: mdnpg run stopped because a
+/// quantity became non-finite (the results are written, with their "status"; core/run_status.hpp).
+inline constexpr int kExitViolation = 3;
 inline constexpr int kExitDiverged = 4;
 
 struct Command {
@@ -37,6 +38,7 @@ Command make_report_command();
 Command make_demo_command();
 Command make_experiments_command();
 Command make_verify_command();
+Command make_audit_command();
 
 /// Writes `text` to `path` atomically (temporary file in the same folder, then rename), so a
 /// failed run never leaves a partial file. Throws InvalidInput naming the path on failure.

@@ -15,7 +15,7 @@ std::vector<mdnpg::cli::Command> commands() {
   return {mdnpg::cli::make_exact_command(),  mdnpg::cli::make_graph_command(), mdnpg::cli::make_run_command(),
           mdnpg::cli::make_trace_command(),  mdnpg::cli::make_check_command(), mdnpg::cli::make_rate_command(),
           mdnpg::cli::make_report_command(), mdnpg::cli::make_demo_command(),  mdnpg::cli::make_experiments_command(),
-          mdnpg::cli::make_verify_command()};
+          mdnpg::cli::make_verify_command(), mdnpg::cli::make_audit_command()};
 }
 
 /// The option every command takes, --max-memory SIZE (or --max-memory=SIZE): removed from args and

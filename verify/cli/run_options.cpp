@@ -76,7 +76,8 @@ void add_run_options(CLI::App& app, RunOptions& o) {
                  "number of agents n (default: 5 for the multi-task models, 3 for coop-nav, 1 for gridworld)");
   app.add_option("--coop-rows", o.coop_rows, "coop-nav grid rows (default 3)");
   app.add_option("--coop-cols", o.coop_cols, "coop-nav grid columns (default 3)");
-  app.add_option("--horizon", o.horizon, "override the models' horizon");
+  app.add_option("--horizon", o.horizon, "override the models' horizon (required with --cassandra)");
+  add_user_input_options(app, o.sources, o.graph_source);
   // The common options (every method's run takes them; --help's Algorithms says which it uses).
   const auto help = [](const std::string& name) { return flag_help(core::option_spec(name), ""); };
   app.add_option("--iterations", o.common.iterations, help("iterations"));

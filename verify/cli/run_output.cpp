@@ -67,6 +67,7 @@ json run_config(const RunOptions& o, const RunGraph& g, int horizon, std::pair<i
               {"threads", o.common.threads},
               {"seed", o.common.seed},
               {"output_rule", {{"agent", output_index.first}, {"iteration", output_index.second}}}};
+  if (!o.model_files.empty()) cfg["models"] = o.model_files;  // the user's files, one per agent
   // Every method option of the registry, under its name with '_' for '-' (momentum, ppo_clip, ...).
   for (const auto& [name, value] : o.method) {
     std::string key = name;
@@ -81,6 +82,7 @@ void write_run_outputs(const RunOptions& o, const json& cfg, const core::RunResu
                        std::pair<int, int> output_index, std::ostream& out) {
   if (!o.json_file.empty()) {
     json j = {{"config", cfg}, {"status", core::status_json(res.status)}, {"records", json::array()}};
+    if (!o.spec.is_null()) j["spec"] = o.spec;  // mdnpg run --spec this-file reproduces it
     for (const auto& r : res.records) j["records"].push_back(record_json(r));
     write_file_atomically(o.json_file, j.dump(1) + "\n");
   }

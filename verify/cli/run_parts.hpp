@@ -12,6 +12,7 @@
 
 #include "mdnpg/core/graph.hpp"
 #include "mdnpg/core/methods.hpp"
+#include "mdnpg/verify/user_inputs.hpp"
 
 namespace mdnpg::cli {
 
@@ -30,6 +31,12 @@ struct RunOptions {
   /// Every method option of the registry (not the common ones), by name, default or given.
   core::MethodValues method;
   std::string csv, json_file, trace, trace_level = "summary";
+  /// The user's own models and graph (--mdp, --cassandra, --models, --collaborative; --matrix,
+  /// --edges), verify/user_inputs.hpp; when given they replace --env and --topology.
+  verify::ModelSources sources;
+  verify::GraphSource graph_source;
+  std::vector<std::string> model_files;  ///< filled by build_models from the user's files
+  nlohmann::json spec;                   ///< the run's spec (spec.hpp), in the JSON results
 };
 
 /// Registers every flag of `mdnpg run` on `app`, the method options and the algorithms' list
@@ -41,16 +48,31 @@ const core::MethodEntry& run_method_entry(const RunOptions& o);
 /// others) and the method's own options. Validates every option the method uses, once.
 core::ConfiguredMethod configure_run(const CLI::App& app, const RunOptions& o, const core::MethodEntry& entry);
 
-/// The agents' models of --env (fills in o.agents when 0).
-core::AgentModels build_models(RunOptions& o, bool horizon_given, bool rewards_given);
+/// The flags that name a model source or a graph source (user files) next to the built-in ones.
+void add_user_input_options(CLI::App& app, verify::ModelSources& models, verify::GraphSource& graph);
+/// The user's instance of mdnpg check and rate: the models and, for n > 1, the W of --matrix or
+/// --edges (required then; W = [1] for one agent). Throws InvalidInput for a graph without models,
+/// a missing graph, and every refusal of verify::load_user_models / load_user_graph.
+struct UserInstance {
+  verify::UserModels models;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> W;
+  std::string graph;         ///< "W from W.json", "edge list g.txt (metropolis)", "one agent"
+  std::string graph_digest;  ///< "path sha256:..." ("" for one agent)
+};
+UserInstance load_user_instance(verify::ModelSources sources, const verify::GraphSource& graph, int horizon);
+
+/// The agents' models: the user's files when given (o.sources; --env, --rewards, --coop-* then
+/// refused, --agents must match), else those of --env (fills in o.agents when 0).
+core::AgentModels build_models(const CLI::App& app, RunOptions& o);
 
 /// The communication graph of a run: W, its description and its weight scheme's name.
 struct RunGraph {
   std::string description, scheme;
   Eigen::SparseMatrix<double, Eigen::RowMajor> W;
 };
-/// One agent: W = [1] (single-agent momentum NPG / PG, SRVR-NPG, PPO); otherwise the named graph.
-RunGraph build_graph(const RunOptions& o, int num_agents);
+/// The user's W (--matrix, --edges with --weights) when given (--topology then refused), else: one
+/// agent: W = [1] (single-agent momentum NPG / PG, SRVR-NPG, PPO); otherwise the named graph.
+RunGraph build_graph(const CLI::App& app, const RunOptions& o, int num_agents);
 
 /// The complete configuration, recorded in the trace header and in the CSV/JSON outputs: every
 /// flag's value (a method option of another method included), the output rule's draw.

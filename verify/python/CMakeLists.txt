@@ -46,6 +46,7 @@ target_compile_definitions(mdnpg_python PRIVATE MDNPG_VERSION="${PROJECT_VERSION
 # The libraries are position-independent (CMAKE_POSITION_INDEPENDENT_CODE in the top-level
 # CMakeLists.txt); --exclude-libs keeps their symbols out of the module's dynamic symbol table.
 target_link_libraries(mdnpg_python PRIVATE mdnpg::core mdnpg::tabular mdnpg_warnings)
+mdnpg_precompile(mdnpg_python DEPS mdnpg::core)
 target_link_options(mdnpg_python PRIVATE -Wl,--exclude-libs,ALL)
 
 # The pure-Python files of the package, copied into the build tree (re-copied when they change).

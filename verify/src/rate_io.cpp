@@ -24,8 +24,9 @@ reports::RateStudyParameters study_parameters(const RateStudyOptions& o) {
   p.damping = o.damping;
   p.entropy_weight = o.entropy_weight;
   p.schedule_kind = to_string(o.schedule);
-  p.model = o.same_model ? "garnet, every agent seed derive_seed(root_seed, 0)"
-                         : "garnet, agent i seed derive_seed(root_seed, i)";
+  p.model = o.user         ? "user: " + o.user->description
+            : o.same_model ? "garnet, every agent seed derive_seed(root_seed, 0)"
+                           : "garnet, agent i seed derive_seed(root_seed, i)";
   p.same_model = o.same_model;
   return p;
 }

@@ -38,6 +38,7 @@ RateStudyOptions quick_rate_study() {
 namespace detail {
 
 graph::SparseMatrix cell_mixing_matrix(const RateStudyOptions& o, const std::string& topology, int n) {
+  if (o.user) return o.user->W;
   graph::TopologySpec spec;
   spec.name = n == 1 ? "complete" : (n == 2 && topology == "ring") ? "complete" : topology;
   spec.num_agents = n;
@@ -48,6 +49,7 @@ graph::SparseMatrix cell_mixing_matrix(const RateStudyOptions& o, const std::str
 }
 
 core::AgentModels cell_models(const RateStudyOptions& o, int n) {
+  if (o.user) return o.user->models;
   core::AgentModels models;
   for (int i = 0; i < n; ++i)
     models.mdps.push_back(
@@ -82,6 +84,15 @@ void positive_finite(double x, const char* option) {
 
 /// --topologies: known names, and every (topology, n) of the grid can be built.
 void validate_topologies(const RateStudyOptions& o) {
+  if (o.user) {  // one instance: its n and its W
+    const int n = static_cast<int>(o.user->models.mdps.size());
+    if (o.agents != std::vector<int>{n})
+      throw InvalidInput("options", "--agents", "", join_ints(o.agents),
+                         std::to_string(n) + ", the number of models given (or none)");
+    if (o.topologies != std::vector<std::string>{"user"})
+      throw InvalidInput("options", "--topologies", "", "given", "none with the user's --matrix/--edges");
+    return;
+  }
   if (o.topologies.empty()) throw InvalidInput("options", "--topologies", "", "", "at least one topology");
   for (const auto& t : o.topologies) {
     const auto& names = graph::topology_names();

@@ -42,6 +42,15 @@ struct SuiteContext {
 /// full: longer runs and larger ensembles. Throws InvalidInput for an unknown suite name.
 SuiteContext make_suite(const std::string& suite, std::uint64_t seed);
 
+/// The same statements on the user's instance (mdnpg check --mdp ... --matrix ...): the suite's
+/// MDNPG run (T = 8 / 25 / 60 iterations, eta = 0.05, F + 0.1 I, B = 1, seed) on these models
+/// and this W, and an ensemble of R = 8 / 30 / 100 runs of 6 / 12 / 12 iterations on them (seeds
+/// derive_seed(seed, 1000 + k)) for the Monte Carlo statements. Statements that enumerate
+/// trajectories still use the toolkit's tiny models as well (their witnesses name the model).
+/// Throws InvalidInput for an unknown suite or inputs the runs refuse.
+SuiteContext make_user_suite(const std::string& suite, std::uint64_t seed, const core::AgentModels& models,
+                             const Eigen::MatrixXd& W, const std::string& description);
+
 /// The mixing matrix of a named topology with its fixed weight scheme (the paper-* topologies: the
 /// released code's W); `description` receives the topology's description.
 Eigen::MatrixXd paper_W(const std::string& topology, int n, std::string& description);

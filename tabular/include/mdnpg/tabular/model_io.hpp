@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mdnpg/tabular/mdp.hpp"
+#include "mdnpg/tabular/multi_agent.hpp"
 
 namespace mdnpg::tabular {
 
@@ -22,6 +23,18 @@ TabularMdp read_mdp_json(const std::string& path);
 /// Writes the dense pinned form (rewards S x A when they do not depend on s', else S x A x S);
 /// above `dense_limit` states the sparse form.
 std::string write_mdp_json(const TabularMdp& mdp, int dense_limit = 500);
+
+/// The collaborative model format "mdnpg-collaborative-1" (README.md, "Your own models"): n agents
+/// acting jointly on one state, each with its own reward, under the product softmax policy of
+/// eq. `eq: pi1`:
+///   {"format": "mdnpg-collaborative-1", "name": "...", "num_states": S, "action_sizes": [A_1, ..., A_n],
+///    "transitions": S x A x S over joint actions (A = prod_j A_j, a = (a_1, ..., a_n) row-major,
+///    a_n fastest), "agent_rewards": [r_1, ..., r_n], each S x A (r_i(s,a)) or S x A x S,
+///    "initial_distribution": S, "gamma": g, "horizon": H}.
+/// Agent i's model is the pinned model with "rewards" = r_i, validated as parse_mdp_json validates
+/// it (messages name "<source> agent_rewards[i]" for agent i's table).
+CollaborativeModel parse_collaborative_json(const std::string& text, const std::string& source);
+CollaborativeModel read_collaborative_json(const std::string& path);
 
 /// Reads {"theta": [[theta(s,a) for a] for s]} and checks it is S x A and finite.
 std::vector<double> parse_theta_json(const std::string& text, const std::string& source, int S, int A);

@@ -6,6 +6,10 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
+#include "mdnpg/core/agent_models.hpp"
+#include "mdnpg/core/graph/matrix.hpp"
 #include "mdnpg/verify/rate_schedule.hpp"
 
 namespace mdnpg::verify {
@@ -28,6 +32,16 @@ RateAlgorithm parse_rate_algorithm(const std::string& name, const std::string& s
 /// Garnet of agent 0 (V independent of n): then a slope in n measures the speedup alone. Runs: replicate s of every
 /// cell uses the run seed derive_seed(derive_seed(root_seed, kRunStream), s) (common random numbers across cells of one
 /// replicate; agent i of the run then draws from derive_seed(run seed, i) as in run_mdnpg).
+/// The user's instance of a rate study (mdnpg rate --mdp ... --matrix ...): every cell runs on
+/// these models and this W, n is their number and the one topology is "user" ("single" for n = 1).
+/// The fingerprint names the files with their SHA-256 digests, so a rerun after a model file
+/// changed recomputes every cell instead of mixing two instances.
+struct RateUserInstance {
+  core::AgentModels models;
+  graph::SparseMatrix W;
+  std::string description;  ///< models and graph, with the files' digests
+};
+
 struct RateStudyOptions {
   std::vector<RateAlgorithm> algorithms;
   std::vector<int> agents;              ///< n values (1 allowed: W = [1])
@@ -45,6 +59,7 @@ struct RateStudyOptions {
       0.0;  ///< lambda of decentralized-pg (0: plain decentralized PG, so its stationary points are V's)
   RateScheduleKind schedule = RateScheduleKind::Practical;  ///< `--schedule`; part of the fingerprint
   int threads = 0;  ///< cells in parallel; 0 = hardware concurrency. Results do not depend on it.
+  std::shared_ptr<const RateUserInstance> user;  ///< null: the Garnet study described above
 };
 inline constexpr std::uint64_t kRunStream = 0x7261746573747564ULL;  // "ratestud"
 
