@@ -69,6 +69,19 @@ def main():
               reruns[0] if reruns else "")
         evaluated = [s for s in j["statements"] if s.get("evaluated", 0) > 0]
         check("check: most statements evaluated on it", len(evaluated) >= 60, str(len(evaluated)))
+    # --spec reruns check bit for bit, from the copy of the examples (so a listed model can change).
+    copy_c = os.path.join(tmp, "ex-check")
+    shutil.copytree(EX, copy_c)
+    c1, c2 = os.path.join(tmp, "c1.json"), os.path.join(tmp, "c2.json")
+    code, o, e = run("check", "--suite", "quick", "--models", os.path.join(copy_c, "models.json"), "--matrix",
+                     os.path.join(copy_c, "W.json"), "--json", c1)
+    code2, o2, e2 = run("check", "--spec", c1, "--json", c2)
+    check("check --spec check.json: byte-identical", code == 0 and code2 == 0 and open(c1).read() == open(c2).read(), e2)
+    m = json.load(open(os.path.join(copy_c, "b.json")))
+    m["gamma"] = 0.5
+    json.dump(m, open(os.path.join(copy_c, "b.json"), "w"))
+    code3, o3, e3 = run("check", "--spec", c1, "--json", c2)
+    check("check --spec after a listed model changed: exit 2 naming it", code3 == 2 and "b.json" in e3 and "sha256" in e3, e3)
     code, o, e = run("check", "--suite", "quick", "--models", ex("models.json"))
     check("check with 3 models and no graph: exit 2", code == 2 and "--matrix" in e, e)
     code, o, e = run("check", "--suite", "quick", "--matrix", ex("W.json"))
@@ -97,6 +110,10 @@ def main():
         json.dump(m, open(os.path.join(copy, "a.json"), "w"))
         code, o, e = run(*rate_args, timeout=900)
         check("rate rerun after a.json changed: no cell read back", code == 0 and "(0 read back)" in o, o[:300])
+        rd2 = os.path.join(tmp, "rate2")
+        code, o, e = run("rate", "--spec", os.path.join(rd, "rate.json"), "--out", rd2, timeout=900)
+        check("rate --spec rate.json --out DIR2: byte-identical rate.json",
+              code == 0 and open(os.path.join(rd, "rate.json")).read() == open(os.path.join(rd2, "rate.json")).read(), e)
     code, o, e = run("rate", "--quick", "--out", rd, "--models", ex("models.json"), "--matrix", ex("W.json"),
                      "--topologies", "ring")
     check("rate --topologies with the user's graph: exit 2", code == 2 and "--topologies" in e, e)

@@ -5,7 +5,8 @@
 set(MDNPG_FUZZ_HARNESSES
     "model_json=mdnpg::tabular" "cassandra=mdnpg::tabular" "theta=mdnpg::tabular"
     "matrix=mdnpg::core" "edge_list=mdnpg::core" "trace=mdnpg::core"
-    "rate_cell=mdnpg::verify" "report_inputs=mdnpg::reports")
+    "rate_cell=mdnpg::verify" "report_inputs=mdnpg::reports" "audit_trace=mdnpg::verify"
+    "collaborative=mdnpg::tabular")
 foreach(entry ${MDNPG_FUZZ_HARNESSES})
   string(REPLACE "=" ";" parts ${entry})
   list(GET parts 0 name)
@@ -17,6 +18,7 @@ foreach(entry ${MDNPG_FUZZ_HARNESSES})
     add_executable(fuzz_${name} fuzz_${name}.cpp replay_main.cpp)
   endif()
   target_link_libraries(fuzz_${name} PRIVATE ${dep} mdnpg_warnings)
+  target_compile_definitions(fuzz_${name} PRIVATE MDNPG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/verify/examples")
   add_test(NAME fuzz.corpus.${name} COMMAND fuzz_${name} -runs=0 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   set_tests_properties(fuzz.corpus.${name} PROPERTIES LABELS fuzz TIMEOUT 300)
 endforeach()

@@ -15,7 +15,7 @@ build=${2:-build-asan}
 out=${3:-$build/fuzz-runs}
 jobs=${4:-1}
 [[ $seconds =~ ^[0-9]+$ ]] || { echo "run_fuzzers: SECONDS must be a whole number, got '$seconds'" >&2; exit 2; }
-harnesses=(model_json cassandra theta matrix edge_list trace rate_cell report_inputs)
+harnesses=(model_json cassandra theta matrix edge_list trace rate_cell report_inputs audit_trace collaborative)
 for h in "${harnesses[@]}"; do
   [[ -x $build/bin/fuzz_$h ]] || { echo "run_fuzzers: $build/bin/fuzz_$h missing (cmake --preset asan)" >&2; exit 2; }
   help=$("$build/bin/fuzz_$h" -help=1 2>&1 || true)

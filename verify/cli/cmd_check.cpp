@@ -17,6 +17,7 @@
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/verify/files.hpp"
 #include "run_parts.hpp"
+#include "spec.hpp"
 #include "text_util.hpp"
 
 namespace mdnpg::cli {
@@ -114,7 +115,8 @@ Command make_check_command() {
   Command c;
   c.name = "check";
   c.summary = "check the paper's statements on real runs with exact quantities (slack, worst ratio, witness)";
-  c.run = [](const std::vector<std::string>& args, std::ostream& out, std::ostream& err) -> int {
+  c.run = [](const std::vector<std::string>& given_args, std::ostream& out, std::ostream& err) -> int {
+    const auto args = expand_spec("check", given_args);  // --spec FILE (spec.hpp)
     std::string suite = "default", only, json_file, csv_file;
     std::uint64_t seed = 0;
     bool list = false, constants = false;
@@ -135,6 +137,8 @@ Command make_check_command() {
     add_user_input_options(app, sources, graph_source);
     app.add_option("--horizon", horizon, "horizon of --cassandra models (overrides the others' horizon)");
     app.add_option("--weights", graph_source.weights, "weight scheme of an --edges graph (default uniform)");
+    std::string spec_file;
+    app.add_option("--spec", spec_file, "rerun a spec or a results file with its \"spec\" (inputs checked by SHA-256)");
     if (!parse_or_help(app, args, out)) return kExitOk;
     if (list) {
       for (const auto& s : statements())
@@ -218,6 +222,7 @@ Command make_check_command() {
     text << "\n  " << errors << " could not be computed\n";
     j["summary"] = {{"statements", count}, {"errors", errors}, {"by_role", by_role}};
     std::vector<std::pair<std::string, std::string>> files;
+    j["spec"] = make_spec("check", args);  // mdnpg check --spec this-file reruns it
     if (!json_file.empty()) files.emplace_back(json_file, j.dump(1) + "\n");
     if (!csv_file.empty()) files.emplace_back(csv_file, csv.str());
     verify::write_files_atomically(files);  // both or neither

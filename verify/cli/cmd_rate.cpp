@@ -13,6 +13,7 @@
 #include "mdnpg/verify/files.hpp"
 #include "mdnpg/verify/rate.hpp"
 #include "run_parts.hpp"
+#include "spec.hpp"
 #include "text_util.hpp"
 
 namespace mdnpg::cli {
@@ -34,7 +35,8 @@ Command make_rate_command() {
   Command c;
   c.name = "rate";
   c.summary = "rate study: the Corollary's schedule, log-log slopes in nT, T and n vs the claimed -2/3";
-  c.run = [](const std::vector<std::string>& args, std::ostream& out, std::ostream& err) -> int {
+  c.run = [](const std::vector<std::string>& given_args, std::ostream& out, std::ostream& err) -> int {
+    const auto args = expand_spec("rate", given_args);  // --spec FILE (spec.hpp)
     std::string out_dir, schedule = "practical";
     bool quick = false;
     std::vector<std::string> algorithms, topologies;
@@ -81,6 +83,8 @@ Command make_rate_command() {
     verify::ModelSources sources;
     verify::GraphSource graph_source;
     add_user_input_options(app, sources, graph_source);
+    std::string spec_file;
+    app.add_option("--spec", spec_file, "rerun a spec or a results file with its \"spec\" (inputs checked by SHA-256)");
     if (!parse_or_help(app, args, out)) return kExitOk;
     if (sources.given() || graph_source.given()) {
       for (const char* flag : {"--states", "--actions", "--branching", "--gamma", "--same-model", "--topologies"})
@@ -125,8 +129,10 @@ Command make_rate_command() {
           << " cell files were unreadable or from another study and were recomputed\n";
     const std::filesystem::path dir(out_dir);
     // Both or neither (an unwritable rate.csv must not leave a new rate.json beside an old rate.csv).
-    verify::write_files_atomically({{(dir / "rate.json").string(), verify::to_json(o, res).dump(1) + "\n"},
-                                    {(dir / "rate.csv").string(), verify::to_csv(res)}});
+    auto doc = verify::to_json(o, res);
+    doc["spec"] = make_spec("rate", args);  // mdnpg rate --spec rate.json --out DIR reruns it
+    verify::write_files_atomically(
+        {{(dir / "rate.json").string(), doc.dump(1) + "\n"}, {(dir / "rate.csv").string(), verify::to_csv(res)}});
     out << "# mdnpg rate: " << res.cells.size() << " cells (" << res.cells_from_disk << " read back), "
         << res.fits.size()
         << " fits; claimed exponent -2/3 as a bound (consistent: CI reaches <= -2/3 and stays < 0; inconclusive: CI "

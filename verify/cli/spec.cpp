@@ -7,6 +7,7 @@
 #include "mdnpg/tabular/json_input.hpp"
 #include "mdnpg/tabular/model_io.hpp"
 #include "mdnpg/verify/sha256.hpp"
+#include "mdnpg/verify/user_inputs.hpp"
 #include "text_util.hpp"
 
 namespace mdnpg::cli {
@@ -45,7 +46,9 @@ const std::vector<std::string>& spec_input_flags() {
   return f;
 }
 const std::vector<std::string>& spec_output_flags() {
-  static const std::vector<std::string> f = {"--json", "--csv", "--trace", "--trace-level", "--out"};
+  // --threads: results do not depend on it (bit-identical for every thread count), so it is not
+  // part of what a spec fixes.
+  static const std::vector<std::string> f = {"--json", "--csv", "--trace", "--trace-level", "--out", "--threads"};
   return f;
 }
 
@@ -61,6 +64,9 @@ json make_spec(const std::string& command, const std::vector<std::string>& args)
   }
   each_valued(args, spec_input_flags(), [&](const std::string& flag, const std::string& path) {
     inputs.push_back({{"flag", flag}, {"path", path}, {"sha256", verify::sha256_file(path)}});
+    if (flag == "--models")  // and every model file the list names
+      for (const auto& e : verify::read_models_list(path))
+        inputs.push_back({{"flag", "--models entry"}, {"path", e.path}, {"sha256", verify::sha256_file(e.path)}});
   });
   return {{"format", "mdnpg-spec-1"}, {"command", command}, {"arguments", arguments}, {"inputs", inputs}};
 }
@@ -88,9 +94,9 @@ std::vector<std::string> expand_spec(const std::string& command, const std::vect
   for (std::size_t k = 0; k < outputs.size(); ++k) {
     const auto flag = split(outputs[k]).first;
     if (!in(spec_output_flags(), flag))
-      throw InvalidInput(
-          "options", printable(flag), "", "given with --spec",
-          "only output flags (--json, --csv, --trace, --trace-level) beside --spec: the spec fixes the run");
+      throw InvalidInput("options", printable(flag), "", "given with --spec",
+                         "only output flags (--json, --csv, --trace, --trace-level, --out, --threads) beside --spec: "
+                         "the spec fixes the run");
     if (outputs[k].find('=') == std::string::npos) ++k;
   }
   json root;

@@ -13,8 +13,8 @@
 
 namespace mdnpg::cli {
 
-/// The flags whose values are input files (digested) and those that only name outputs (left out
-/// of the spec and allowed beside --spec).
+/// The flags whose values are input files (digested) and those that only name outputs or choose
+/// the thread count (left out of the spec and allowed beside --spec).
 const std::vector<std::string>& spec_input_flags();
 const std::vector<std::string>& spec_output_flags();
 

@@ -26,9 +26,9 @@ std::string brief(const json& j) {
   return s.size() > 40 ? s.substr(0, 37) + "..." : s;
 }
 
-/// {"models": [entry, ...]}: an entry is a path (pinned JSON) or {"cassandra": path, "horizon": H}.
-void read_models_list(const std::string& path, std::vector<tabular::TabularMdp>& mdps,
-                      std::vector<std::string>& files) {
+}  // namespace
+
+std::vector<ModelListEntry> read_models_list(const std::string& path) {
   const std::string text = tabular::read_text_file(path);
   json root;
   try {
@@ -47,12 +47,12 @@ void read_models_list(const std::string& path, std::vector<tabular::TabularMdp>&
     const std::filesystem::path fp(p);
     return (fp.is_absolute() ? fp : dir / fp).string();
   };
+  std::vector<ModelListEntry> out;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const json& e = list[i];
     const std::string ix = format_index({static_cast<long long>(i)});
     if (e.is_string()) {
-      files.push_back(resolve(e.get<std::string>()));
-      mdps.push_back(tabular::read_mdp_json(files.back()));
+      out.push_back({resolve(e.get<std::string>()), 0});
       continue;
     }
     if (!e.is_object() || !e.contains("cassandra") || !e["cassandra"].is_string() || !e.contains("horizon") ||
@@ -62,12 +62,10 @@ void read_models_list(const std::string& path, std::vector<tabular::TabularMdp>&
     const auto H = e["horizon"].get<long long>();
     if (H < 1 || H > 100'000'000)
       throw InvalidInput(path, "models", ix + ".horizon", std::to_string(H), "integer horizon >= 1");
-    files.push_back(resolve(e["cassandra"].get<std::string>()));
-    mdps.push_back(tabular::read_cassandra(files.back(), static_cast<int>(H)));
+    out.push_back({resolve(e["cassandra"].get<std::string>()), static_cast<int>(H)});
   }
+  return out;
 }
-
-}  // namespace
 
 bool ModelSources::given() const {
   return !mdp_files.empty() || !cassandra_files.empty() || !models_list.empty() || !collaborative.empty();
@@ -95,7 +93,12 @@ UserModels load_user_models(const ModelSources& src) {
     u.description = "collaborative model " + src.collaborative + " (" + std::to_string(cm.num_agents()) +
                     " agents, product softmax policy)";
   } else {
-    if (!src.models_list.empty()) read_models_list(src.models_list, mdps, u.files);
+    if (!src.models_list.empty())
+      for (const auto& e : read_models_list(src.models_list)) {
+        u.files.push_back(e.path);
+        mdps.push_back(e.cassandra_horizon > 0 ? tabular::read_cassandra(e.path, e.cassandra_horizon)
+                                               : tabular::read_mdp_json(e.path));
+      }
     for (const auto& f : src.mdp_files) {
       u.files.push_back(f);
       mdps.push_back(tabular::read_mdp_json(f));

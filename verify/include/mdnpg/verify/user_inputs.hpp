@@ -34,6 +34,15 @@ struct ModelSources {
   bool given() const;
 };
 
+/// One entry of a --models list: the model file (resolved against the list's folder) and, for a
+/// Cassandra file, its horizon (0: a pinned JSON model).
+struct ModelListEntry {
+  std::string path;
+  int cassandra_horizon = 0;
+};
+/// The entries of a --models list file (InvalidInput naming the list, the entry and the constraint).
+std::vector<ModelListEntry> read_models_list(const std::string& path);
+
 struct UserModels {
   core::AgentModels models;
   std::vector<std::string> files;  ///< the file behind each agent's model (the collaborative file n times)
