@@ -2,9 +2,13 @@
 # unit, property, cli.
 include(GoogleTest)
 
-# mdnpg_add_test(<name> SOURCES ... DEPS ... LABELS ...)
+# mdnpg_add_test(<name> SOURCES ... DEPS ... LABELS ... [GROUPED suite ...])
+# Every test case is its own ctest test (gtest_discover_tests), except the cases of a GROUPED suite:
+# they share an expensive fixture computed once per process (the Experiments suite computes every
+# experiment once, in a function-local static), so one ctest test `<name>.<suite>` runs them in one
+# process; as separate processes they recomputed it per case (under ASan, 7 x 60-170 s).
 function(mdnpg_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS;GROUPED" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} rapidcheck rapidcheck_gtest GTest::gtest GTest::gtest_main
@@ -12,7 +16,17 @@ function(mdnpg_add_test name)
   mdnpg_precompile(${name} TESTS DEPS ${ARG_DEPS})
   target_compile_definitions(${name} PRIVATE
     MDNPG_REFERENCE_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/reference")
-  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+  set(filter "")
+  foreach(suite ${ARG_GROUPED})
+    string(APPEND filter "${suite}.*:")
+    add_test(NAME ${name}.${suite} COMMAND ${name} --gtest_filter=${suite}.*)
+    set_tests_properties(${name}.${suite} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 1500)
+  endforeach()
+  if(filter)
+    gtest_discover_tests(${name} TEST_FILTER "-${filter}" PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 file(GLOB TABULAR_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tabular/*_test.cpp)
@@ -47,7 +61,8 @@ endif()
 
 file(GLOB VERIFY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/verify/*_test.cpp)
 if(VERIFY_TESTS)
-  mdnpg_add_test(verify_tests SOURCES ${VERIFY_TESTS} DEPS mdnpg::verify mdnpg::core mdnpg::tabular LABELS unit)
+  mdnpg_add_test(verify_tests SOURCES ${VERIFY_TESTS} DEPS mdnpg::verify mdnpg::core mdnpg::tabular LABELS unit
+                 GROUPED Experiments)
 endif()
 
 add_subdirectory(cli)

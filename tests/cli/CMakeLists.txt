@@ -2,6 +2,13 @@
 # program as `python3 test_X.py <path to mdnpg> <reference data dir>` and exits non-zero on
 # failure, printing "N passed, M failed".
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# Debian's interpreter when it is there: the outside implementation of test_audit_cli.py needs
+# python3-numpy, which belongs to /usr/bin/python3 (another python3 first on PATH may lack it).
+find_program(MDNPG_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+set(MDNPG_CLI_PYTHON ${Python3_EXECUTABLE})
+if(MDNPG_SYSTEM_PYTHON)
+  set(MDNPG_CLI_PYTHON ${MDNPG_SYSTEM_PYTHON})
+endif()
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(t ${CLI_TESTS})
   get_filename_component(name ${t} NAME_WE)
@@ -14,6 +21,6 @@ foreach(t ${CLI_TESTS})
     continue()
   endif()
   add_test(NAME cli.${name}
-           COMMAND ${Python3_EXECUTABLE} ${t} $<TARGET_FILE:mdnpg> ${PROJECT_SOURCE_DIR}/tests/data/reference)
+           COMMAND ${MDNPG_CLI_PYTHON} ${t} $<TARGET_FILE:mdnpg> ${PROJECT_SOURCE_DIR}/tests/data/reference)
   set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 600)
 endforeach()

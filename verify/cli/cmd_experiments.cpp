@@ -6,6 +6,7 @@
 
 #include "command.hpp"
 #include "parse.hpp"
+#include "spec.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/verify/experiments.hpp"
 #include "text_util.hpp"
@@ -16,7 +17,8 @@ Command make_experiments_command() {
   Command c;
   c.name = "experiments";
   c.summary = "reproduce the paper's experiments on exact models (figure/table files for mdnpg report)";
-  c.run = [](const std::vector<std::string>& args, std::ostream& out, std::ostream& err) -> int {
+  c.run = [](const std::vector<std::string>& given_args, std::ostream& out, std::ostream& err) -> int {
+    const auto args = expand_spec("experiments", given_args);  // --spec FILE (spec.hpp)
     verify::ExperimentOptions o;
     std::string dir, size = "reduced";
     CLI::App app{
@@ -31,6 +33,8 @@ Command make_experiments_command() {
     for (const auto& n : verify::experiment_names()) names_help += (names_help.empty() ? "" : ", ") + n;
     app.add_option("--only", o.only, "run one experiment only: " + names_help);
     app.add_option("--iterations", o.iterations, "override T of every run (quick tests)");
+    std::string spec_file;
+    app.add_option("--spec", spec_file, "rerun the spec of an experiments/index.json (same arguments)");
     if (!parse_or_help(app, args, out)) return kExitOk;
     if (size != "reduced" && size != "paper")
       throw InvalidInput("options", "--size", "", printable(size), "reduced or paper");
@@ -49,6 +53,7 @@ Command make_experiments_command() {
       throw InvalidInput("options", "--out", "", printable(dir), "a folder that can be created and written");
     // The report shows the experiments in this order (the paper's), whichever of them ran.
     nlohmann::json index = {{"kind", "index"}, {"files", nlohmann::json::array()}};
+    index["spec"] = make_spec("experiments", args);  // mdnpg experiments --spec DIR/experiments/index.json
     for (const auto& n : verify::experiment_names()) index["files"].push_back(n + ".json");
     write_file_atomically((folder / "index.json").string(), index.dump(1) + "\n");
     const bool tty = ::isatty(2) != 0;

@@ -20,10 +20,10 @@ template <class T>
 struct PolicyTable {
   int num_states = 0, num_actions = 0;
   std::vector<T> pi, log_pi;
-  const T* pi_row(int s) const {
+  MDNPG_HOT const T* pi_row(int s) const {
     return pi.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(num_actions);
   }
-  const T* log_pi_row(int s) const {
+  MDNPG_HOT const T* log_pi_row(int s) const {
     return log_pi.data() + static_cast<std::size_t>(s) * static_cast<std::size_t>(num_actions);
   }
 };

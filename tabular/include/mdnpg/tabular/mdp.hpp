@@ -10,6 +10,16 @@
 #include <string>
 #include <vector>
 
+/// The accessors of the exact calculus' inner loops (a row's entries, a policy row), inlined in
+/// every build: clang's -O1 of the sanitizer build leaves them as calls, which made them three
+/// quarters of the sanitized test suite's time (perf: row, row_end, row_begin, next_state,
+/// probability in a multi-task experiment), 100 times the release build's.
+#if defined(__GNUC__)
+#define MDNPG_HOT [[gnu::always_inline]] inline
+#else
+#define MDNPG_HOT inline
+#endif
+
 namespace mdnpg::tabular {
 
 /// Range of the rewards present in the model (only transitions of positive probability count).
@@ -41,8 +51,8 @@ class TabularMdp {
 
   TabularMdp() = default;
 
-  int num_states() const { return dyn_->num_states; }
-  int num_actions() const { return dyn_->num_actions; }
+  MDNPG_HOT int num_states() const { return dyn_->num_states; }
+  MDNPG_HOT int num_actions() const { return dyn_->num_actions; }
   /// Discount gamma in [0, 1].
   double gamma() const { return gamma_; }
   /// Horizon H >= 1: a trajectory has H actions and H + 1 states.
@@ -51,11 +61,11 @@ class TabularMdp {
   /// rho0, the initial-state distribution (the paper's rho(s0); `rho0` in code, see NOTATION.md).
   const std::vector<double>& initial_distribution() const { return rho0_; }
 
-  std::int64_t row_begin(int s, int a) const { return dyn_->offset[row(s, a)]; }
-  std::int64_t row_end(int s, int a) const { return dyn_->offset[row(s, a) + 1]; }
-  int next_state(std::int64_t k) const { return dyn_->next[static_cast<std::size_t>(k)]; }
-  double probability(std::int64_t k) const { return dyn_->prob[static_cast<std::size_t>(k)]; }
-  double reward(std::int64_t k) const { return (*reward_)[static_cast<std::size_t>(k)]; }
+  MDNPG_HOT std::int64_t row_begin(int s, int a) const { return dyn_->offset[row(s, a)]; }
+  MDNPG_HOT std::int64_t row_end(int s, int a) const { return dyn_->offset[row(s, a) + 1]; }
+  MDNPG_HOT int next_state(std::int64_t k) const { return dyn_->next[static_cast<std::size_t>(k)]; }
+  MDNPG_HOT double probability(std::int64_t k) const { return dyn_->prob[static_cast<std::size_t>(k)]; }
+  MDNPG_HOT double reward(std::int64_t k) const { return (*reward_)[static_cast<std::size_t>(k)]; }
   std::int64_t num_entries() const { return static_cast<std::int64_t>(dyn_->next.size()); }
 
   /// rbar(s, a) = sum_s' P(s'|s,a) r(s,a,s')  (NOTATION.md B3).
@@ -84,7 +94,7 @@ class TabularMdp {
   friend class MdpBuilder;
 
  private:
-  std::size_t row(int s, int a) const {
+  MDNPG_HOT std::size_t row(int s, int a) const {
     return static_cast<std::size_t>(s) * static_cast<std::size_t>(dyn_->num_actions) + static_cast<std::size_t>(a);
   }
   std::shared_ptr<const SparseDynamics> dyn_;
