@@ -12,6 +12,7 @@ same commands with a wrong W size, a missing graph, or a built-in flag beside th
 """
 import json
 import os
+import shlex
 import shutil
 import tempfile
 
@@ -82,6 +83,16 @@ def main():
     json.dump(m, open(os.path.join(copy_c, "b.json"), "w"))
     code3, o3, e3 = run("check", "--spec", c1, "--json", c2)
     check("check --spec after a listed model changed: exit 2 naming it", code3 == 2 and "b.json" in e3 and "sha256" in e3, e3)
+    # A path with a space, a quote and a $ reaches the rerun command as one shell word.
+    odd = os.path.join(tmp, "it's a $HOME dir")
+    shutil.copytree(EX, odd)
+    c3 = os.path.join(tmp, "c3.json")
+    code, o, e = run("check", "--suite", "quick", "--only", "key eq", "--models", os.path.join(odd, "models.json"),
+                     "--matrix", os.path.join(odd, "W.json"), "--json", c3)
+    check("check with an odd folder name: exit 0", code == 0, e)
+    if code == 0:
+        words = shlex.split(json.load(open(c3))["statements"][0]["rerun"])
+        check("rerun command: the odd path is one shell word", os.path.join(odd, "models.json") in words, str(words))
     code, o, e = run("check", "--suite", "quick", "--models", ex("models.json"))
     check("check with 3 models and no graph: exit 2", code == 2 and "--matrix" in e, e)
     code, o, e = run("check", "--suite", "quick", "--matrix", ex("W.json"))
