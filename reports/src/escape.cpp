@@ -1,5 +1,8 @@
 #include "mdnpg/reports/escape.hpp"
 
+#include <cctype>
+#include <utility>
+
 #include <cstring>
 
 namespace mdnpg::reports {
@@ -35,6 +38,29 @@ std::string escape_gnuplot(const std::string& s) {
     } else {
       o.push_back(static_cast<char>(c));
     }
+  }
+  return o;
+}
+
+std::string paper_symbols(const std::string& s) {
+  static const std::pair<const char*, const char*> kSymbols[] = {
+      {"thetabar", "\u03b8\u0304"}, {"theta", "\u03b8"}, {"rho", "\u03c1"},    {"eta", "\u03b7"},   {"beta", "\u03b2"},
+      {"gamma", "\u03b3"},          {"omega", "\u03c9"}, {"lambda", "\u03bb"}, {"sigma", "\u03c3"}, {"mu", "\u03bc"}};
+  const auto letter = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) != 0; };
+  std::string o;
+  for (std::size_t i = 0; i < s.size();) {
+    if (!letter(s[i])) {
+      o += s[i++];
+      continue;
+    }
+    std::size_t j = i;
+    while (j < s.size() && letter(s[j])) ++j;
+    const std::string word = s.substr(i, j - i);
+    const char* greek = nullptr;
+    for (const auto& [name, symbol] : kSymbols)
+      if (word == name) greek = symbol;
+    o += greek ? std::string(greek) : word;
+    i = j;
   }
   return o;
 }

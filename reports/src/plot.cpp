@@ -76,9 +76,9 @@ std::string head(const std::string& name, const std::string& title, const std::s
     << "set encoding utf8\n"
     << "set terminal svg size 800,520 enhanced font 'Sans,12' background rgb 'white'\n"
     << "set output '" << name << ".svg'\n"
-    << "set title '" << escape_gnuplot(title) << "'\n"
-    << "set xlabel '" << escape_gnuplot(x_label) << "'\n"
-    << "set ylabel '" << escape_gnuplot(y_label) << "'\n";
+    << "set title '" << escape_gnuplot(paper_symbols(title)) << "'\n"
+    << "set xlabel '" << escape_gnuplot(paper_symbols(x_label)) << "'\n"
+    << "set ylabel '" << escape_gnuplot(paper_symbols(y_label)) << "'\n";
   return s.str();
 }
 
@@ -207,7 +207,7 @@ std::string gnuplot_script(const Figure& f) {
     const auto& se = f.series[i];
     const std::string src = "'" + f.name + ".dat' index " + std::to_string(i);
     const std::string lc = " lc " + std::to_string(se.color > 0 ? se.color : static_cast<int>(i) + 1);
-    const std::string title = " title '" + escape_gnuplot(se.name) + "'";
+    const std::string title = " title '" + escape_gnuplot(paper_symbols(se.name)) + "'";
     const std::string dt = se.dashed ? " dt 2" : "";
     s << (i ? ", \\\n     " : " ");
     switch (se.style) {

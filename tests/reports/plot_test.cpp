@@ -34,6 +34,18 @@ fs::path fresh_dir(const std::string& name) {
   return p;
 }
 
+TEST(PaperSymbols, WholeWordsBecomeGreekLetters) {
+  EXPECT_EQ(paper_symbols("rho"), "\u03c1");
+  EXPECT_EQ(paper_symbols("exact V(thetabar^t)"), "exact V(\u03b8\u0304^t)");
+  EXPECT_EQ(paper_symbols("MDNPG eta=0.001, beta=0.2"), "MDNPG \u03b7=0.001, \u03b2=0.2");
+  EXPECT_EQ(paper_symbols("1 - rho^2 and mu_F"), "1 - \u03c1^2 and \u03bc_F");
+  // Negative controls: parts of words, other cases and other words stay.
+  EXPECT_EQ(paper_symbols("theta"), "\u03b8");  // not theta with an eta inside
+  EXPECT_EQ(paper_symbols("betas Beta metadata etamax"), "betas Beta metadata etamax");
+  // The Greek bytes pass escape_gnuplot unchanged; its escapes still apply around them.
+  EXPECT_EQ(escape_gnuplot(paper_symbols("rho_i's")), "\u03c1\\_i''s");
+}
+
 TEST(EscapeGnuplot, KeepsStringsInertAndLiteral) {
   EXPECT_EQ(escape_gnuplot("it's"), "it''s");       // the single-quote escape
   EXPECT_EQ(escape_gnuplot("a\nb\rc"), "abc");      // no line break can end the command
