@@ -14,6 +14,9 @@ function(mdnpg_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} rapidcheck rapidcheck_gtest GTest::gtest GTest::gtest_main
                         mdnpg_warnings mdnpg_sanitize)
   mdnpg_precompile(${name} TESTS DEPS ${ARG_DEPS})
+  # In the sanitizer build the test sources themselves compile at -O0 (the libraries they test
+  # keep -O1): clang took half the time on a test source (19.8 s -> 10.3 s, baselines_test.cpp).
+  target_compile_options(${name} PRIVATE $<$<BOOL:${MDNPG_SANITIZE}>:-O0>)
   target_compile_definitions(${name} PRIVATE
     MDNPG_REFERENCE_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/reference")
   set(filter "")

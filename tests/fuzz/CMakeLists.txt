@@ -7,6 +7,11 @@ set(MDNPG_FUZZ_HARNESSES
     "matrix=mdnpg::core" "edge_list=mdnpg::core" "trace=mdnpg::core"
     "rate_cell=mdnpg::verify" "report_inputs=mdnpg::reports" "audit_trace=mdnpg::verify"
     "collaborative=mdnpg::tabular")
+# The replay driver of the g++ builds, compiled once for every harness.
+if(NOT MDNPG_FUZZ)
+  add_library(mdnpg_fuzz_replay OBJECT replay_main.cpp)
+  target_link_libraries(mdnpg_fuzz_replay PRIVATE mdnpg::tabular mdnpg_warnings)
+endif()
 foreach(entry ${MDNPG_FUZZ_HARNESSES})
   string(REPLACE "=" ";" parts ${entry})
   list(GET parts 0 name)
@@ -15,7 +20,7 @@ foreach(entry ${MDNPG_FUZZ_HARNESSES})
     add_executable(fuzz_${name} fuzz_${name}.cpp)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   else()
-    add_executable(fuzz_${name} fuzz_${name}.cpp replay_main.cpp)
+    add_executable(fuzz_${name} fuzz_${name}.cpp $<TARGET_OBJECTS:mdnpg_fuzz_replay>)
   endif()
   target_link_libraries(fuzz_${name} PRIVATE ${dep} mdnpg_warnings)
   target_compile_definitions(fuzz_${name} PRIVATE MDNPG_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/verify/examples")
