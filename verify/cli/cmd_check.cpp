@@ -101,9 +101,10 @@ json statement_json(const Statement& s, const CheckSummary& sum, const std::stri
 /// The input flags given, as shell words, for the rerun commands (" --models 'my list.json' --matrix W.json").
 std::string input_flags(const CLI::App& app) {
   std::string s;
+  auto flags = spec_input_flags();  // the input files (spec.hpp), and the flags that shape them
+  flags.insert(flags.end(), {"--weights", "--horizon", "--allow-negative"});
   for (const auto* o : app.get_options())
-    for (const char* flag : {"--mdp", "--cassandra", "--models", "--collaborative", "--matrix", "--edges", "--weights",
-                             "--horizon", "--allow-negative"})
+    for (const auto& flag : flags)
       if (o->check_name(flag) && o->count() > 0)
         for (const auto& r : o->results())
           s += std::string(" ") + flag + (o->get_expected_min() == 0 ? "" : " " + shell_word(r));
