@@ -5,7 +5,10 @@
 //   ring:  rho = 1/3 + 2/3 cos(2 pi / n)                (1 - rho ~ 13.2 / n^2)
 //   torus: rho = (3 + 2 cos(2 pi / L)) / 5, L = the longer side (-3/5 is smaller in modulus)
 // so the table shows what the Lanczos run actually achieved against what it reports (status,
-// residual, certified bracket). Run: build/bin/graph_bench (about two minutes on one core).
+// residual, certified bracket). The circulant engine (the closed-form spectrum of a circulant W,
+// lib/src/graph/circulant.cpp) runs on the ring of 4000 and 10^6 and the torus of 1000^2 beside
+// the sparse engine on the same W in the same run: its time is reported as a ratio to Lanczos'.
+// Run: build/bin/graph_bench (about three minutes on one core).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -119,6 +122,32 @@ void BM_SparseOverDense(benchmark::State& state, const std::string& kind) {
   }
 }
 
+/// The circulant engine and Lanczos on the same W in one iteration; the ratio is the headline.
+void BM_CirculantOverSparse(benchmark::State& state, const std::string& kind) {
+  const int n = static_cast<int>(state.range(0));
+  const SparseMatrix& W = matrix(kind, n);
+  for (auto _ : state) {
+    auto t0 = std::chrono::steady_clock::now();
+    const SpectralReport c = spectral_analysis(W, {.engine = Engine::Circulant, .compute_extras = false});
+    const double tc = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    t0 = std::chrono::steady_clock::now();
+    const SpectralReport s = spectral_analysis(W, sparse_options());
+    const double ts = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    benchmark::DoNotOptimize(c.rho.value + s.rho.value);
+    state.counters["circulant_s"] = tc;
+    state.counters["sparse_s"] = ts;
+    state.counters["circulant_over_sparse"] = tc / ts;
+    record("circulant " + kind + " n=" + std::to_string(n), kind, n, c, tc, state);
+    record("sparse " + kind + " n=" + std::to_string(n), kind, n, s, ts, state);
+    char line[240];
+    std::snprintf(line, sizeof line,
+                  "%s n=%d: circulant %.3f s / sparse %.3f s = %.4f (|rho_c - exact| = %.2e, |rho_s - exact| = %.2e)",
+                  kind.c_str(), n, tc, ts, tc / ts, std::abs(c.rho.value - exact_rho(kind, n)),
+                  std::abs(s.rho.value - exact_rho(kind, n)));
+    g_ratios.emplace_back(line);
+  }
+}
+
 BENCHMARK_CAPTURE(BM_SparseRho, ring, std::string("ring"))
     ->Arg(10000)
     ->Arg(100000)
@@ -133,6 +162,15 @@ BENCHMARK_CAPTURE(BM_SparseRho, torus, std::string("torus"))
     ->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_SparseOverDense, ring, std::string("ring"))->Arg(2000)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_SparseOverDense, torus, std::string("torus"))->Arg(2000)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_CirculantOverSparse, ring, std::string("ring"))
+    ->Arg(4000)
+    ->Arg(1000000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_CirculantOverSparse, torus, std::string("torus"))
+    ->Arg(1000000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 
@@ -142,13 +180,13 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   std::printf("\nrho = ||W - J/n||_2, uniform weights; exact = closed form; [lower, upper] is the certified bracket\n");
-  std::printf("%-22s %8s %-13s %8s %9s %20s %10s %10s %10s %10s\n", "case", "time s", "status", "restarts", "matvecs",
+  std::printf("%-26s %8s %-13s %8s %9s %20s %10s %10s %10s %10s\n", "case", "time s", "status", "restarts", "matvecs",
               "rho", "|rho-exact|", "1-exact", "residual", "upper-lower");
   for (const Row& r : g_rows)
-    std::printf("%-22s %8.3f %-13s %8d %9lld %20.17f %10.2e %10.2e %10.2e %10.2e\n", r.name.c_str(), r.seconds,
+    std::printf("%-26s %8.3f %-13s %8d %9lld %20.17f %10.2e %10.2e %10.2e %10.2e\n", r.name.c_str(), r.seconds,
                 r.status.c_str(), r.restarts, r.matvecs, r.rho, std::abs(r.rho - r.exact), 1.0 - r.exact, r.residual,
                 r.upper - r.lower);
-  std::printf("\nsparse / dense time at n = 2000 (same run):\n");
+  std::printf("\ntime ratios measured in the same run (sparse / dense at n = 2000; circulant / sparse):\n");
   for (const auto& l : g_ratios) std::printf("  %s\n", l.c_str());
   return 0;
 }

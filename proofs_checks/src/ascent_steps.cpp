@@ -43,7 +43,6 @@
 namespace mdnpg::proofs_checks {
 namespace {
 using namespace ascent_detail;
-constexpr double u = tol::kUnitRoundoff;
 
 /// The constants a coefficient is made of, for one step (n = the step's number of agents).
 struct Constants {
@@ -89,7 +88,7 @@ const std::vector<StepRow>& step_table() {
        // eta dbar^t (the average-tracking identity) is exact up to the computed residual delta plus its
        // rounding, which moves both sides by at most (||grad V|| + L ||eta dbar||) (delta + 4u size).
        [](const Constants& k, const StepTerms& s) {
-         const double delta = s.mean_step_residual + 4 * u * s.mean_step_size;
+         const double delta = s.mean_step_residual + 4 * tol::kUnitRoundoff * s.mean_step_size;
          return (s.grad_at_mean_norm + k.L * k.eta * std::sqrt(s.dbar2)) * delta;
        }},
       {AscentStep::Eq2,
@@ -235,7 +234,7 @@ std::vector<CheckResult> check_eq3_arithmetic(const RunInstance& r, const PaperC
   // eta = mu_F/(8L) exactly the two sides are equal, so rounding must not decide): 8 u sum / (4n).
   return {le("ascent: eq (3) step (c) condition",
              "(eta mu_F - 2 gamma eta - 2 L eta^2)/(4n) >= eta mu_F/(8n) with gamma = mu_F/8", lhs, rhs,
-             8 * u * (a + b + q) / (4 * n), r.description + "; " + ascent_condition(r, c).witness,
+             8 * tol::kUnitRoundoff * (a + b + q) / (4 * n), r.description + "; " + ascent_condition(r, c).witness,
              CheckKind::Arithmetic)};
 }
 

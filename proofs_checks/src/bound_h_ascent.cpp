@@ -25,7 +25,6 @@
 namespace mdnpg::proofs_checks {
 namespace {
 using namespace ascent_detail;
-constexpr double u = tol::kUnitRoundoff;
 
 struct Precond {
   Eigen::MatrixXd U;
@@ -64,7 +63,7 @@ std::vector<CheckResult> check_h_lower(const RunInstance& r, const PaperConstant
   std::vector<CheckResult> out;
   const double G2 = c.G * c.G;
   for_each_agent(r, [&](const core::IterationState& st, int i, const Precond& h) {
-    const double rel = 16 * static_cast<double>(h.lambda.size()) * u * h.kappa;
+    const double rel = 16 * static_cast<double>(h.lambda.size()) * tol::kUnitRoundoff * h.kappa;
     const Eigen::VectorXd y = st.y.col(i), g = st.exact.grad_global.col(i);
     for (const auto& [x, name] : {std::pair{y, "x = y_i^{t+1}"}, std::pair{g, "x = grad V(theta_i^t)"}}) {
       const double rhs = h.apply(x).squaredNorm();
@@ -82,7 +81,7 @@ std::vector<CheckResult> check_h_upper(const RunInstance& r, const PaperConstant
   std::vector<CheckResult> out;
   const double m2 = c.mu_F * c.mu_F;
   for_each_agent(r, [&](const core::IterationState& st, int i, const Precond& h) {
-    const double rel = 16 * static_cast<double>(h.lambda.size()) * u * h.kappa;
+    const double rel = 16 * static_cast<double>(h.lambda.size()) * tol::kUnitRoundoff * h.kappa;
     const Eigen::VectorXd y = st.y.col(i), e = st.y.col(i) - st.exact.grad_global.col(i);
     for (const auto& [x, name] : {std::pair{y, "x = y_i^{t+1}"}, std::pair{e, "x = y_i^{t+1} - grad V(theta_i^t)"}}) {
       const double lhs = h.apply(x).squaredNorm();
@@ -100,7 +99,7 @@ std::vector<CheckResult> check_d_equals_hy(const RunInstance& r, const PaperCons
   std::vector<CheckResult> out;
   for_each_agent(r, [&](const core::IterationState& st, int i, const Precond& h) {
     const Eigen::VectorXd hy = h.apply(st.y.col(i));
-    const double tol = 16 * static_cast<double>(h.lambda.size()) * u * h.kappa * hy.norm() + 1e-300;
+    const double tol = 16 * static_cast<double>(h.lambda.size()) * tol::kUnitRoundoff * h.kappa * hy.norm() + 1e-300;
     out.push_back(check_identity(
         "ascent: d = H y", "d_i^t = (F_i(theta_i^t) + eps I)^{-1} y_i^{t+1} (exact Fisher)", (st.d.col(i) - hy).norm(),
         0.0, tol, where(r, st.t) + ", agent " + std::to_string(i) + "; ||H y_i|| = " + format_general(hy.norm())));

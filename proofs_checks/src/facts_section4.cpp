@@ -16,7 +16,6 @@
 namespace mdnpg::proofs_checks {
 namespace {
 using namespace ascent_detail;
-constexpr double u = tol::kUnitRoundoff;
 }  // namespace
 
 std::vector<CheckResult> check_jensen_dbar(const RunInstance& r, double n_claimed) {
@@ -32,7 +31,8 @@ std::vector<CheckResult> check_jensen_dbar(const RunInstance& r, double n_claime
 CheckResult check_ones_kron_norm(const Eigen::VectorXd& x, int copies, int n_claimed, std::string witness) {
   const Eigen::VectorXd stacked = x.replicate(copies, 1);  // 1_copies (x) x
   const double rhs = n_claimed * x.squaredNorm();
-  const double tol = 2.0 * static_cast<double>(stacked.size()) * u * std::max(rhs, stacked.squaredNorm()) + 1e-300;
+  const double tol =
+      2.0 * static_cast<double>(stacked.size()) * tol::kUnitRoundoff * std::max(rhs, stacked.squaredNorm()) + 1e-300;
   return check_identity("ascent: norm of 1 (x) x", "||1_n (x) x||^2 = n ||x||^2", stacked.squaredNorm(), rhs, tol,
                         std::move(witness));
 }
@@ -65,7 +65,7 @@ CheckResult check_centering_norm(const Eigen::MatrixXd& P, int n, std::string wi
                           witness + " (n = 1: I - J/n = 0, the norm is 0; only the bound <= 1 the proofs use holds)",
                           norm, 1.0);
   return check_identity("ascent: norm of I - J/n (x) I", "||I_{nd} - (J/n) (x) I_d||_2 = 1", norm, 1.0,
-                        16.0 * static_cast<double>(P.rows()) * u, std::move(witness));
+                        16.0 * static_cast<double>(P.rows()) * tol::kUnitRoundoff, std::move(witness));
 }
 
 std::vector<CheckResult> check_centering_norm(const RunInstance& r) {

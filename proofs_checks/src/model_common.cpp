@@ -38,6 +38,12 @@ tabular::TabularMdp tiny_garnet(std::uint64_t seed) {
 
 }  // namespace
 
+Eigen::MatrixXd dense_fisher(const tabular::BlockFisher<double>& F) {
+  const auto v = F.to_dense();
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(v.data(), F.dim,
+                                                                                                  F.dim);
+}
+
 std::vector<ModelPoint> run_points(const RunInstance& r, int max_iterates) {
   std::vector<ModelPoint> pts;
   const int n = static_cast<int>(r.models.mdps.size());

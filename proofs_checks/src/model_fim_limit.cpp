@@ -30,11 +30,6 @@ namespace {
 
 using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-Eigen::MatrixXd dense(const tabular::BlockFisher<double>& F) {
-  const auto v = F.to_dense();
-  return Eigen::Map<const RowMat>(v.data(), F.dim, F.dim);
-}
-
 /// sum_s q(s) sum_a pi(a|s) psi(s,a) psi(s,a)^T.
 Eigen::MatrixXd state_weighted_fisher(const tabular::SoftmaxPolicy<double>& pol, const Eigen::VectorXd& q) {
   const auto d = static_cast<Eigen::Index>(pol.num_params());
@@ -113,7 +108,7 @@ std::vector<CheckResult> check_fim_limit(const std::vector<ModelPoint>& points,
     std::string rate;
     Eigen::MatrixXd Fh, F2h;
     for (int H = 16; H <= Hbig; H *= 2) {
-      const Eigen::MatrixXd F = dense(tabular::fisher_information_horizon_averaged(pt.mdp.with_horizon(H), pol));
+      const Eigen::MatrixXd F = dense_fisher(tabular::fisher_information_horizon_averaged(pt.mdp.with_horizon(H), pol));
       rate += (rate.empty() ? "" : ", ") + std::to_string(H) + ": " + format_value(H * (F - Fs).cwiseAbs().maxCoeff());
       if (H == Hbig / 2) Fh = F;
       if (H == Hbig) F2h = F;
@@ -137,7 +132,7 @@ std::vector<CheckResult> check_discounted_fim(const std::vector<ModelPoint>& poi
     const auto pol = pt.policy();
     const double g = pt.mdp.gamma();
     if (!(g < 1)) continue;
-    const Eigen::MatrixXd Fd = dense(tabular::fisher_information_discounted(pt.mdp, pol));
+    const Eigen::MatrixXd Fd = dense_fisher(tabular::fisher_information_discounted(pt.mdp, pol));
     const int K = static_cast<int>(std::ceil(std::log(1e-16 * (1 - g)) / std::log(g))) + 1;
     const double nnz = static_cast<double>(pt.mdp.num_entries());
     // Truncation 1e-13 (library tail) and the propagation of d_h over K steps, 8 K (nnz + 8) u /(1-gamma).
@@ -160,7 +155,7 @@ std::vector<CheckResult> check_discounted_fim(const std::vector<ModelPoint>& poi
     Eigen::MatrixXd Fg = Eigen::MatrixXd::Zero(Fd.rows(), Fd.cols());
     double pk = 1 - g;  // P(H = k) = (1-gamma) gamma^{k-1}, k >= 1
     for (int k = 1; k <= K; ++k, pk *= g)
-      Fg += pk * k * dense(tabular::fisher_information_horizon_averaged(pt.mdp.with_horizon(k), pol));
+      Fg += pk * k * dense_fisher(tabular::fisher_information_horizon_averaged(pt.mdp.with_horizon(k), pol));
     out.push_back(check_identity(
         label, "E[sum_h gamma^h psi psi^T] = E_{H~Geo(1-gamma) on {1,2,..}}[E[sum_{h<H} psi psi^T | H]]",
         (Fd - Fg).cwiseAbs().maxCoeff(), 0.0, 2 * tol, pt.where + "; K = " + std::to_string(K) + " horizons"));

@@ -27,24 +27,15 @@
 #include "mdnpg/tabular/tolerance.hpp"
 
 namespace mdnpg::proofs_checks {
-namespace {
-
-Eigen::MatrixXd dense(const tabular::BlockFisher<double>& F) {
-  const auto v = F.to_dense();
-  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(v.data(), F.dim,
-                                                                                                  F.dim);
-}
-
-}  // namespace
 
 FisherFn trajectory_fisher() {
   return [](const tabular::TabularMdp& mdp, const tabular::SoftmaxPolicy<double>& p) {
-    return Eigen::MatrixXd(mdp.horizon() * dense(tabular::fisher_information_horizon_averaged(mdp, p)));
+    return Eigen::MatrixXd(mdp.horizon() * dense_fisher(tabular::fisher_information_horizon_averaged(mdp, p)));
   };
 }
 FisherFn discounted_fisher() {
   return [](const tabular::TabularMdp& mdp, const tabular::SoftmaxPolicy<double>& p) {
-    return dense(tabular::fisher_information_discounted(mdp, p));
+    return dense_fisher(tabular::fisher_information_discounted(mdp, p));
   };
 }
 

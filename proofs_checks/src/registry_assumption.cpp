@@ -5,30 +5,10 @@
 // so it also runs on the first run of each ensemble (the tiny configuration).
 #include "mdnpg/proofs_checks/assumption_checks.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
+#include "registry_common.hpp"
 
 namespace mdnpg::proofs_checks {
-namespace {
-using RunCheck =
-    std::function<std::vector<CheckResult>(const RunInstance&, const PaperConstants&, const ProbeOptions&)>;
-
-Statement on_every_run(std::string label, std::string reference, CheckKind kind, RunCheck f,
-                       bool ensembles_too = false) {
-  return {std::move(label), std::move(reference), kind, [f, ensembles_too](const SuiteContext& ctx) {
-            std::vector<CheckResult> all;
-            ProbeOptions p;
-            p.seed = ctx.seed;
-            auto apply = [&](const RunInstance& r) {
-              auto res = f(r, paper_constants(r), p);
-              all.insert(all.end(), res.begin(), res.end());
-            };
-            for (const auto& r : ctx.runs) apply(r);
-            if (ensembles_too)
-              for (const auto& e : ctx.ensembles)
-                if (!e.runs.empty()) apply(e.runs.front());
-            return all;
-          }};
-}
-}  // namespace
+using detail::on_every_run;
 
 std::vector<Statement> assumption_statements() {
   return {

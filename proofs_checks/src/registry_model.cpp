@@ -4,6 +4,7 @@
 // probability).
 #include "mdnpg/proofs_checks/model_checks.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
+#include "registry_common.hpp"
 #include "mdnpg/tabular/environments.hpp"
 #include "mdnpg/tabular/random.hpp"
 
@@ -40,7 +41,7 @@ ModelPoint tiny_coop(std::uint64_t seed) {
           "tiny coop-nav(1x2, n=2, H=2, seed=" + std::to_string(c.seed) + ") agent 0, product policy, theta ~ N(0,I)"};
 }
 
-void append(std::vector<CheckResult>& all, std::vector<CheckResult> r) { all.insert(all.end(), r.begin(), r.end()); }
+using detail::append;
 
 }  // namespace
 

@@ -10,31 +10,14 @@
 
 #include "mdnpg/proofs_checks/path_checks.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
+#include "registry_common.hpp"
 #include "mdnpg/tabular/random.hpp"
 
 namespace mdnpg::proofs_checks {
 namespace {
-using RunCheck = std::function<std::vector<CheckResult>(const RunInstance&, const PaperConstants&)>;
-using EnsCheck = std::function<std::vector<CheckResult>(const Ensemble&, const PaperConstants&)>;
-
-void append(std::vector<CheckResult>& all, std::vector<CheckResult> res) {
-  all.insert(all.end(), res.begin(), res.end());
-}
-
-Statement on_runs(std::string label, std::string reference, CheckKind kind, RunCheck f) {
-  return {std::move(label), std::move(reference), kind, [f](const SuiteContext& ctx) {
-            std::vector<CheckResult> all;
-            for (const auto& r : ctx.runs) append(all, f(r, paper_constants(r)));
-            return all;
-          }};
-}
-Statement on_ensembles(std::string label, std::string reference, CheckKind kind, EnsCheck f) {
-  return {std::move(label), std::move(reference), kind, [f](const SuiteContext& ctx) {
-            std::vector<CheckResult> all;
-            for (const auto& e : ctx.ensembles) append(all, f(e, ensemble_constants(e)));
-            return all;
-          }};
-}
+using detail::append;
+using detail::on_ensembles;
+using detail::on_runs;
 
 // Ensembles inside the step-size conditions, built once per (seed, suite, which condition).
 const Ensemble& inside(const SuiteContext& ctx, bool theorem_condition) {

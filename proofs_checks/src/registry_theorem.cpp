@@ -1,6 +1,7 @@
 // The theorem group: Theorem `main result` (conditions, invoked conditions, bound inside and
 // outside its conditions), Corollary `corollary`, the Remarks after the Theorem and the Corollary.
 #include "mdnpg/proofs_checks/suite.hpp"
+#include "registry_common.hpp"
 #include "mdnpg/proofs_checks/theorem_checks.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/random.hpp"
@@ -8,7 +9,7 @@
 namespace mdnpg::proofs_checks {
 namespace {
 
-void append(std::vector<CheckResult>& all, std::vector<CheckResult> r) { all.insert(all.end(), r.begin(), r.end()); }
+using detail::append;
 
 /// An ensemble like `base` but at parameters inside the Theorem's conditions: eta = eta_max/2 with
 /// the path-local constants of base's first run (a larger eta moves more, so its W_omega is an

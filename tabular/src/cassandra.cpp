@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <map>
 
+#include "mdnpg/tabular/detail/index.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/memory.hpp"
 #include "mdnpg/tabular/model_io.hpp"
@@ -11,7 +12,7 @@
 
 namespace mdnpg::tabular {
 namespace {
-std::size_t uz(long long x) { return static_cast<std::size_t>(x); }
+using detail::uz;
 
 struct Token {
   std::string text;

@@ -3,12 +3,13 @@
 #include <cmath>
 #include <limits>
 
+#include "mdnpg/tabular/detail/index.hpp"
 #include "mdnpg/tabular/error.hpp"
 
 namespace mdnpg::tabular {
 namespace {
 
-inline std::size_t uz(long long x) { return static_cast<std::size_t>(x); }
+using detail::uz;
 
 template <class T>
 class Enumerator {

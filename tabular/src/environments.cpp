@@ -4,12 +4,13 @@
 #include <cmath>
 #include <sstream>
 
+#include "mdnpg/tabular/detail/index.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/random.hpp"
 
 namespace mdnpg::tabular {
 namespace {
-std::size_t uz(long long x) { return static_cast<std::size_t>(x); }
+using detail::uz;
 
 // The maps of the paper's released code, copied from tests/data/reference/*.txt
 // (tests/tabular/environments_test.cpp compares them with those files).

@@ -19,4 +19,9 @@ nlohmann::json parse_json_limited(const std::string& text, const std::string& so
   return nlohmann::json::parse(text, limit);
 }
 
+std::string brief_json(const nlohmann::json& j) {
+  std::string s = j.dump();
+  return s.size() > 40 ? s.substr(0, 37) + "..." : s;
+}
+
 }  // namespace mdnpg

@@ -6,18 +6,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "mdnpg/tabular/detail/index.hpp"
 #include "mdnpg/tabular/error.hpp"
 
 namespace mdnpg::tabular {
-namespace {
 using json = nlohmann::json;
-std::size_t uz(long long x) { return static_cast<std::size_t>(x); }
-
-std::string brief(const json& j) {
-  std::string s = j.dump();
-  if (s.size() > 40) s = s.substr(0, 37) + "...";
-  return s;
-}
+namespace {
+using detail::uz;
 
 json parse_json(const std::string& text, const std::string& source) {
   try {
@@ -41,14 +36,14 @@ json parse_json(const std::string& text, const std::string& source) {
 }
 
 const json& require(const json& obj, const char* key, const std::string& source) {
-  if (!obj.is_object()) throw InvalidInput(source, "(top level)", "", brief(obj), "a JSON object");
+  if (!obj.is_object()) throw InvalidInput(source, "(top level)", "", brief_json(obj), "a JSON object");
   auto it = obj.find(key);
   if (it == obj.end()) throw InvalidInput(source, key, "", "missing", "required key");
   return *it;
 }
 
 double number(const json& j, const std::string& source, const std::string& field, const std::string& index) {
-  if (!j.is_number()) throw InvalidInput(source, field, index, brief(j), "a number");
+  if (!j.is_number()) throw InvalidInput(source, field, index, brief_json(j), "a number");
   const double x = j.get<double>();
   if (!std::isfinite(x)) throw InvalidInput(source, field, index, format_value(x), "finite");
   return x;
@@ -57,18 +52,19 @@ double number(const json& j, const std::string& source, const std::string& field
 long long integer(const json& j, const std::string& source, const std::string& field) {
   if (j.is_number_integer()) {
     if (j.is_number_unsigned() && j.get<unsigned long long>() > 1ULL << 53)
-      throw InvalidInput(source, field, "", brief(j), "an integer below 2^53");
+      throw InvalidInput(source, field, "", brief_json(j), "an integer below 2^53");
     return j.get<long long>();
   }
-  if (!j.is_number_float()) throw InvalidInput(source, field, "", brief(j), "an integer");
+  if (!j.is_number_float()) throw InvalidInput(source, field, "", brief_json(j), "an integer");
   const double x = j.get<double>();
-  if (!(std::floor(x) == x && std::abs(x) <= 9.0e15)) throw InvalidInput(source, field, "", brief(j), "an integer");
+  if (!(std::floor(x) == x && std::abs(x) <= 9.0e15))
+    throw InvalidInput(source, field, "", brief_json(j), "an integer");
   return static_cast<long long>(x);
 }
 
 const json& array_of(const json& j, std::size_t n, const std::string& source, const std::string& field,
                      const std::string& index, const std::string& what) {
-  if (!j.is_array()) throw InvalidInput(source, field, index, brief(j), "an array (" + what + ")");
+  if (!j.is_array()) throw InvalidInput(source, field, index, brief_json(j), "an array (" + what + ")");
   if (j.size() != n)
     throw InvalidInput(source, field, index, "an array of " + std::to_string(j.size()),
                        "length " + std::to_string(n) + " (" + what + ")");
@@ -92,12 +88,12 @@ std::string read_text_file(const std::string& path) {
 
 TabularMdp parse_mdp_json(const std::string& text, const std::string& source) {
   const json root = parse_json(text, source);
-  if (!root.is_object()) throw InvalidInput(source, "(top level)", "", brief(root), "a JSON object");
+  if (!root.is_object()) throw InvalidInput(source, "(top level)", "", brief_json(root), "a JSON object");
   const int S = size_field(root, "num_states", source);
   const int A = size_field(root, "num_actions", source);
   std::string name = source;
   if (auto it = root.find("name"); it != root.end()) {
-    if (!it->is_string()) throw InvalidInput(source, "name", "", brief(*it), "a string");
+    if (!it->is_string()) throw InvalidInput(source, "name", "", brief_json(*it), "a string");
     name = it->get<std::string>();
   }
   MdpBuilder b(S, A, source);
@@ -107,7 +103,8 @@ TabularMdp parse_mdp_json(const std::string& text, const std::string& source) {
       throw InvalidInput(source, "sparse_transitions", "", "given with transitions/rewards",
                          "either sparse_transitions or transitions + rewards");
     const json& st = root["sparse_transitions"];
-    if (!st.is_array()) throw InvalidInput(source, "sparse_transitions", "", brief(st), "an array of [s, a, s', p, r]");
+    if (!st.is_array())
+      throw InvalidInput(source, "sparse_transitions", "", brief_json(st), "an array of [s, a, s', p, r]");
     for (std::size_t k = 0; k < st.size(); ++k) {
       const std::string ix = format_index({static_cast<long long>(k)});
       array_of(st[k], 5, source, "sparse_transitions", ix, "[s, a, s', p, r]");
@@ -116,7 +113,7 @@ TabularMdp parse_mdp_json(const std::string& text, const std::string& source) {
       const double t = number(st[k][2], source, "sparse_transitions", ix + "[2]");
       for (double v : {s, a, t})
         if (v != std::floor(v) || std::abs(v) > 2e9)
-          throw InvalidInput(source, "sparse_transitions", ix, brief(st[k]), "integer indices s, a, s'");
+          throw InvalidInput(source, "sparse_transitions", ix, brief_json(st[k]), "integer indices s, a, s'");
       b.add(static_cast<int>(s), static_cast<int>(a), static_cast<int>(t),
             number(st[k][3], source, "sparse_transitions", ix + "[3]"),
             number(st[k][4], source, "sparse_transitions", ix + "[4]"));
@@ -161,10 +158,10 @@ CollaborativeModel parse_collaborative_json(const std::string& text, const std::
   const json root = parse_json(text, source);
   const json& format = require(root, "format", source);
   if (format != "mdnpg-collaborative-1")
-    throw InvalidInput(source, "format", "", brief(format), "\"mdnpg-collaborative-1\"");
+    throw InvalidInput(source, "format", "", brief_json(format), "\"mdnpg-collaborative-1\"");
   const json& sizes = require(root, "action_sizes", source);
   if (!sizes.is_array() || sizes.empty() || sizes.size() > 64)
-    throw InvalidInput(source, "action_sizes", "", brief(sizes), "an array of 1 to 64 action counts A_j >= 1");
+    throw InvalidInput(source, "action_sizes", "", brief_json(sizes), "an array of 1 to 64 action counts A_j >= 1");
   std::vector<int> action_sizes;
   long long joint = 1;
   for (std::size_t j = 0; j < sizes.size(); ++j) {
@@ -184,7 +181,7 @@ CollaborativeModel parse_collaborative_json(const std::string& text, const std::
                          "actions, transitions the dense joint dynamics)");
   const json& rewards = require(root, "agent_rewards", source);
   if (!rewards.is_array() || rewards.size() != action_sizes.size())
-    throw InvalidInput(source, "agent_rewards", "", brief(rewards),
+    throw InvalidInput(source, "agent_rewards", "", brief_json(rewards),
                        "an array of one reward table per agent (" + std::to_string(action_sizes.size()) + ")");
   // Agent i's model: the pinned model with the joint dynamics and rewards r_i, validated by the
   // pinned reader (every agent parses the same transitions, so their stored entries coincide).

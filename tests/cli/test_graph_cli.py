@@ -415,9 +415,26 @@ def test_large_n():
     doc = run_json(["--topology", "ring", "--agents", str(n), "--weights", "uniform"], "ring 3000")
     if doc is None:
         return
-    check("ring 3000: auto picks sparse", doc["engine"] == "sparse")
+    check("ring 3000: auto picks the circulant engine", doc["engine"] == "circulant", doc["engine"])
     check("ring 3000: W omitted and said so", "W" not in doc and "W_omitted" in doc)
     want = 1 / 3 + 2 / 3 * math.cos(2 * math.pi / n)
+    # The circulant engine: its error bound, plus the stored W's distance from (I + A)/3 (3 entries
+    # a row, each within u: 3 u) and the closed form's 4 u; 1 - rho = 1.5e-6 is resolved.
+    st = doc["solver"]["rho"]
+    check("ring 3000 circulant: direct, residual tiny", st["status"] == "direct" and st["residual"] <= 1e-13, "%r" % st)
+    close("ring 3000 circulant: rho", doc["rho"], want, st["error_bound"] + 7 * U)
+    check("ring 3000 circulant: rho < 1 decided", doc["rho_below_one"] is True and doc["rho_upper"] < 1)
+    sparse_doc = run_json(["--topology", "ring", "--agents", str(n), "--weights", "uniform", "--engine", "sparse"],
+                          "ring 3000 sparse")
+    if sparse_doc is None:
+        return
+    doc = sparse_doc
+    check("ring 3000: --engine sparse is Lanczos", doc["engine"] == "sparse")
+    # Negative control: the circulant engine refuses a W that is not circulant.
+    p = run(["--topology", "random-geometric", "--agents", "40", "--connected", "--seed", "3", "--weights",
+             "metropolis", "--engine", "circulant"], expect=2)
+    check("circulant engine on a random graph: exit 2, says why",
+          p.returncode == 2 and "not circulant" in p.stderr and p.stdout == "", p.stderr)
     # Certified bracket (||B u||/||u|| below, the norm bound above, each with its own rounding
     # allowed for): only the closed form's rounding (a cos and two flops, 4 u) is added.
     check("ring 3000: bracket contains the closed form",

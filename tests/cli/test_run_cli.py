@@ -117,4 +117,33 @@ check("diverged run: the trace keeps the status", rc == 0 and "status: diverged 
 rc, out, err = run("run", "--iterations", "3", "--json", dj)
 check("completed run: exit 0, status completed", rc == 0 and _json.load(open(dj))["status"] == {"state": "completed"}, err)
 
+# --exact-every K: exact record fields (V and grad V at the mean and the copies, the estimator
+# errors) at t = 0, K, 2K, ... and T only, null elsewhere; the run itself is the same for every K.
+import json  # noqa: E402
+EXACT_KEYS = ["value_at_mean", "grad_norm2_avg", "grad_norm2_at_mean", "estimator_error", "mean_estimator_error"]
+docs = {}
+for K in (1, 3, 0):
+    path = os.path.join(tmp, "every%d.json" % K)
+    rc, out, err = run("run", "--env", "garnet-multitask", "--iterations", "7", "--seed", "4", "--exact-every", str(K),
+                       "--json", path)
+    check(f"--exact-every {K}: exit 0", rc == 0, err[:300])
+    if rc == 0:
+        docs[K] = json.loads(read(path))
+if len(docs) == 3:
+    check("--exact-every is in the config", docs[3]["config"].get("exact_every") == 3)
+    for K in (3, 0):
+        for r1, rk in zip(docs[1]["records"], docs[K]["records"]):
+            t = r1["t"]
+            exact_here = K > 0 and (t % K == 0 or t == 7)
+            same_rest = all(r1[k] == rk[k] for k in r1 if k not in EXACT_KEYS)
+            exact_ok = all((rk[k] == r1[k]) if exact_here else (rk[k] is None) for k in EXACT_KEYS)
+            check(f"--exact-every {K}, t = {t}: other fields identical, exact fields {'kept' if exact_here else 'null'}",
+                  same_rest and exact_ok, json.dumps(rk)[:300])
+for args, what in [(["--exact-every", "-1"], "--exact-every -1"),
+                   (["--exact-every", "2", "--trace", os.path.join(tmp, "x.trace"), "--trace-level", "exact"],
+                    "--exact-every 2 with --trace-level exact")]:
+    rc, out, err = run("run", "--env", "garnet-multitask", "--iterations", "2", *args)
+    check(f"exit 2: {what}", rc == 2 and "--exact-every" in err and not os.path.exists(os.path.join(tmp, "x.trace")),
+          f"rc={rc} err={err[:200]}")
+
 finish()

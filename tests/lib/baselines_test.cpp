@@ -14,17 +14,16 @@
 #include "mdnpg/tabular/exact.hpp"
 #include "support/graphs.hpp"
 #include "support/models.hpp"
+#include "support/common.hpp"
+#include "support/enumeration.hpp"
 
 namespace mdnpg::core {
 namespace {
 using tabular::SoftmaxPolicy;
 using tabular::TrajectoryVisit;
-constexpr double u = tol::kUnitRoundoff;
+using test::kU;
 
-Trajectory to_trajectory(const TrajectoryVisit& v) {
-  return {std::vector<int>(v.states.begin(), v.states.end()), std::vector<int>(v.actions.begin(), v.actions.end()),
-          std::vector<double>(v.rewards.begin(), v.rewards.end())};
-}
+using test::to_trajectory;
 
 /// E_{tau ~ p(.|theta)}[f(tau)] exactly, plus sum_tau p(tau) max_k |f_k(tau)| and the number of
 /// terms, from which the summation error bound is derived (tol::sum_bound).
@@ -53,16 +52,8 @@ Expectation expectation(const tabular::TabularMdp& m, const SoftmaxPolicy<double
   return e;
 }
 
-double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
-  double e = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) e = std::max(e, std::abs(a[i] - b[i]));
-  return a.size() == b.size() ? e : INFINITY;
-}
-double max_abs(const std::vector<double>& a) {
-  double e = 0;
-  for (double x : a) e = std::max(e, std::abs(x));
-  return e;
-}
+using test::max_abs;
+using test::max_abs_diff;
 
 AgentModels tiny_models(int n, int S = 3, int A = 2, int H = 4) {
   AgentModels m;
@@ -191,7 +182,7 @@ TEST(BaselinesEntropy, DecentralizedRunReplaysByHand) {
     EXPECT_TRUE(std::isfinite(r.estimator_error));
     // thetabar^{t+1} = thetabar^t + eta gbar^t needs 1^T W = 1^T; rounding of n-term mixes of
     // |theta| <~ 10 entries: n u 10 per step, we allow 64 n u 10.
-    EXPECT_LT(r.mean_update_identity_residual, 64 * n * u * 10);
+    EXPECT_LT(r.mean_update_identity_residual, 64 * n * kU * 10);
   }
 }
 
@@ -246,7 +237,7 @@ TEST(BaselinesCentralized, BanditNpgLogitsMoveLinearlyAndPgFollowsClosedForm) {
   double worst = 0;
   for (int t = 0; t <= o.iterations; ++t) {
     const auto& th = npg.theta_history[static_cast<std::size_t>(t)];
-    const double tol = (t + 1) * (o.step_size * 4 * 8 * u * 1.8 * kappa + 8 * u * 10);
+    const double tol = (t + 1) * (o.step_size * 4 * 8 * kU * 1.8 * kappa + 8 * kU * 10);
     for (int a = 0; a < 4; ++a) {
       const double expected =
           theta0[static_cast<std::size_t>(a)] + t * o.step_size * (kBanditR[static_cast<std::size_t>(a)] - rbar);
@@ -284,7 +275,7 @@ TEST(BaselinesCentralized, BanditNpgLogitsMoveLinearlyAndPgFollowsClosedForm) {
     for (int a = 0; a < 4; ++a) pr += p[static_cast<std::size_t>(a)] * kBanditR[static_cast<std::size_t>(a)];
     for (int a = 0; a < 4; ++a) {
       const double step = o.step_size * p[static_cast<std::size_t>(a)] * (kBanditR[static_cast<std::size_t>(a)] - pr);
-      EXPECT_NEAR(next(a) - th(a), step, o.step_size * 16 * u * 1.8 + 4 * u * 10) << "t " << t;
+      EXPECT_NEAR(next(a) - th(a), step, o.step_size * 16 * kU * 1.8 + 4 * kU * 10) << "t " << t;
       if (t > 0) {
         // Negative control for linearity: PG's increments change with pi.
         const Eigen::VectorXd first = pg.theta_history[1].col(0) - pg.theta_history[0].col(0);
@@ -312,7 +303,7 @@ void check_mean_fisher_system(const AgentModels& m, std::uint64_t theta_seed) {
   const auto pg = run_centralized_exact(m, theta0, o);
   // theta^1 = theta^0 + eta gbar: one rounding of |theta| <= 1.5 plus the gradients' summation order.
   for (std::size_t k = 0; k < d; ++k)
-    EXPECT_NEAR(pg.theta_final(static_cast<Eigen::Index>(k), 0), theta0[k] + 0.5 * gbar[k], 8 * u * 4);
+    EXPECT_NEAR(pg.theta_final(static_cast<Eigen::Index>(k), 0), theta0[k] + 0.5 * gbar[k], 8 * kU * 4);
   // NPG (damped, eps = the default damping): d solves ((1/n) sum_i F_i + eps I) d = gbar. Residual of a
   // backward-stable solve: <= c d u (||F|| + eps) ||d|| with ||F|| <= 1/2 (tabular) or <= 1
   // (product: the sum of the agents' blocks); c = 64.
@@ -327,7 +318,8 @@ void check_mean_fisher_system(const AgentModels& m, std::uint64_t theta_seed) {
   }
   for (std::size_t k = 0; k < d; ++k) res[k] += o.preconditioner.damping * dir[k] - gbar[k];
   // dir was recovered from theta differences: that adds u |theta| / eta ~ 4u/0.5 per entry, times ||F|| + eps.
-  const double tol = 64 * static_cast<double>(d) * u * (1 + o.preconditioner.damping) * max_abs(dir) + 8 * u * 4 / 0.5;
+  const double tol =
+      64 * static_cast<double>(d) * kU * (1 + o.preconditioner.damping) * max_abs(dir) + 8 * kU * 4 / 0.5;
   EXPECT_LT(max_abs(res), tol);
   // Negative control: one agent's Fisher alone does not solve the mean system.
   std::vector<double> res1(d);
@@ -367,7 +359,7 @@ TEST(BaselinesSrvr, ConditionalMeanRecursionIsExact) {
   }
   // Enumeration bound (omega g terms included in abs_sum) plus the two exact gradients' rounding
   // (sum_bound over H S A terms of size <= H (1 + |b|) ~ 5 each).
-  const double tol = E.bound() + 2 * tol::sum_bound(24, 5.0 * 24) + 4 * u * max_abs(v_prev);
+  const double tol = E.bound() + 2 * tol::sum_bound(24, 5.0 * 24) + 4 * kU * max_abs(v_prev);
   EXPECT_LT(max_abs_diff(lhs, rhs), tol);
   // Negative control: dropping omega (v_prev + g(tau|theta^t) - g(tau|theta^{t-1})) is biased.
   const auto Eno = expectation(m, cur, [&](const Trajectory& tau) {
@@ -526,7 +518,7 @@ TEST(BaselinesPpo, ClippingZeroesSamplesThatLeftTheIntervalInTheImprovingDirecti
     EXPECT_EQ(s.clipped, 0);
     const double r = std::exp(tabular::policy_table(th).log_pi_row(0)[x.action] - lp);
     const auto sc = th.score(0, x.action);
-    for (std::size_t k = 0; k < 4; ++k) EXPECT_NEAR(s.gradient[k], r * x.advantage * sc[k], 8 * u * 2);
+    for (std::size_t k = 0; k < 4; ++k) EXPECT_NEAR(s.gradient[k], r * x.advantage * sc[k], 8 * kU * 2);
     EXPECT_GT(max_abs(s.gradient), 0.1);
   }
 }

@@ -12,20 +12,18 @@
 #include "mdnpg/tabular/enumeration.hpp"
 #include "mdnpg/tabular/exact.hpp"
 #include "support/models.hpp"
+#include "support/enumeration.hpp"
 
 namespace mdnpg::core {
 namespace {
 using tabular::SoftmaxPolicy;
 using tabular::TrajectoryVisit;
 
-Trajectory to_trajectory(const TrajectoryVisit& v) {
-  return {std::vector<int>(v.states.begin(), v.states.end()), std::vector<int>(v.actions.begin(), v.actions.end()),
-          std::vector<double>(v.rewards.begin(), v.rewards.end())};
-}
+using test::to_trajectory;
 
 /// E_{tau ~ p(.|theta)}[f(tau)] exactly.
 template <class F>
-std::vector<double> expectation(const tabular::TabularMdp& m, const SoftmaxPolicy<double>& theta, F f) {
+std::vector<double> exact_mean(const tabular::TabularMdp& m, const SoftmaxPolicy<double>& theta, F f) {
   std::vector<double> acc;
   tabular::for_each_trajectory(m, theta, [&](const TrajectoryVisit& v) {
     const auto x = f(to_trajectory(v));
@@ -55,7 +53,7 @@ TEST(EstimatorsTest, ImportanceWeightedGradientIsUnbiasedAndTheUnweightedOneIsNo
   Fixture f;
   const double b = 0.4;
   const auto gV_old = tabular::policy_gradient(f.m, f.old_theta);
-  const auto weighted = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+  const auto weighted = exact_mean(f.m, f.new_theta, [&](const Trajectory& tau) {
     auto g = reinforce_gradient(tau, f.old_theta, f.m.gamma(), b);
     const double w = std::exp(log_importance_weight(tau, f.old_theta, f.new_theta));
     for (auto& x : g) x *= w;
@@ -63,11 +61,11 @@ TEST(EstimatorsTest, ImportanceWeightedGradientIsUnbiasedAndTheUnweightedOneIsNo
   });
   EXPECT_LT(test::max_mollified_error(weighted, gV_old), f.tol);
   // Without omega, g(tau | theta^{t-1}) with tau ~ p(theta^t) is biased.
-  const auto unweighted = expectation(
+  const auto unweighted = exact_mean(
       f.m, f.new_theta, [&](const Trajectory& tau) { return reinforce_gradient(tau, f.old_theta, f.m.gamma(), b); });
   EXPECT_GT(dist(unweighted, gV_old), 1e-3);
   // Negative control: the swapped ratio p(new)/p(old) is also biased.
-  const auto swapped = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+  const auto swapped = exact_mean(f.m, f.new_theta, [&](const Trajectory& tau) {
     auto g = reinforce_gradient(tau, f.old_theta, f.m.gamma(), b);
     const double w = std::exp(log_importance_weight(tau, f.new_theta, f.old_theta));
     for (auto& x : g) x *= w;
@@ -79,10 +77,10 @@ TEST(EstimatorsTest, ImportanceWeightedGradientIsUnbiasedAndTheUnweightedOneIsNo
 TEST(EstimatorsTest, ReinforceIsUnbiasedAndItsSecondMomentIsTheExactOne) {
   Fixture f;
   const auto gV = tabular::policy_gradient(f.m, f.new_theta);
-  const auto mean = expectation(
+  const auto mean = exact_mean(
       f.m, f.new_theta, [&](const Trajectory& tau) { return reinforce_gradient(tau, f.new_theta, f.m.gamma(), -1.0); });
   EXPECT_LT(test::max_mollified_error(mean, gV), f.tol);
-  const auto m2 = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+  const auto m2 = exact_mean(f.m, f.new_theta, [&](const Trajectory& tau) {
     const auto g = reinforce_gradient(tau, f.new_theta, f.m.gamma(), -1.0);
     double s = 0;
     for (double x : g) s += x * x;
@@ -100,7 +98,7 @@ TEST(EstimatorsTest, MomentumEstimatorSatisfiesTheConditionalMeanRecursion) {
   const auto gV_t = tabular::policy_gradient(f.m, f.old_theta);
   const auto gV_t1 = tabular::policy_gradient(f.m, f.new_theta);
   for (double beta : {0.0, 0.3, 1.0}) {
-    const auto Ev = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+    const auto Ev = exact_mean(f.m, f.new_theta, [&](const Trajectory& tau) {
       return momentum_estimate(tau, v_t, f.old_theta, f.new_theta, f.m.gamma(), 0.2, beta);
     });
     std::vector<double> lhs(6), rhs(6);
@@ -112,7 +110,7 @@ TEST(EstimatorsTest, MomentumEstimatorSatisfiesTheConditionalMeanRecursion) {
     // Negative control: clipping omega (the released code's option) breaks the recursion.
     if (beta < 1) {
       ImportanceWeightOptions clip{.clip = 1.0};
-      const auto Ec = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+      const auto Ec = exact_mean(f.m, f.new_theta, [&](const Trajectory& tau) {
         return momentum_estimate(tau, v_t, f.old_theta, f.new_theta, f.m.gamma(), 0.2, beta, clip);
       });
       std::vector<double> lc(6);
@@ -127,7 +125,7 @@ TEST(EstimatorsTest, SampledFisherIsUnbiased) {
   Fixture f;
   const auto F = tabular::fisher_information_horizon_averaged(f.m, f.new_theta).to_dense();
   const auto EF =
-      expectation(f.m, f.new_theta, [&](const Trajectory& tau) { return sampled_fisher(tau, f.new_theta).to_dense(); });
+      exact_mean(f.m, f.new_theta, [&](const Trajectory& tau) { return sampled_fisher(tau, f.new_theta).to_dense(); });
   EXPECT_LT(test::max_mollified_error(EF, F), f.tol);
   // One trajectory is not the expectation (negative control).
   Rng rng(1);
@@ -179,12 +177,12 @@ TEST(ConditionalMomentsTest, MomentumMomentsEqualEnumeration) {
   const std::vector<double> v_t = test::random_theta(19, 6, 2.0);
   const double beta = 0.35, b = 0.1;
   const auto cm = momentum_conditional_moments(f.m, f.old_theta, f.new_theta, v_t, beta, b);
-  const auto Ev = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+  const auto Ev = exact_mean(f.m, f.new_theta, [&](const Trajectory& tau) {
     return momentum_estimate(tau, v_t, f.old_theta, f.new_theta, f.m.gamma(), b, beta);
   });
   EXPECT_LT(test::max_mollified_error(cm.mean, Ev), f.tol);
   const auto gV = tabular::policy_gradient(f.m, f.new_theta);
-  const auto second = expectation(f.m, f.new_theta, [&](const Trajectory& tau) {
+  const auto second = exact_mean(f.m, f.new_theta, [&](const Trajectory& tau) {
     const auto v = momentum_estimate(tau, v_t, f.old_theta, f.new_theta, f.m.gamma(), b, beta);
     double c = 0, inc = 0, er = 0;
     for (std::size_t k = 0; k < v.size(); ++k) {

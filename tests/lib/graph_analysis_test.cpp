@@ -12,11 +12,12 @@
 #include "mdnpg/core/graph.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/random.hpp"
+#include "support/common.hpp"
 
 namespace mdnpg::graph {
 namespace {
 
-constexpr double kU = tol::kUnitRoundoff;
+using test::kU;
 const double kPi = std::acos(-1.0);
 
 SparseMatrix sparse(std::initializer_list<std::initializer_list<double>> rows) {

@@ -7,12 +7,13 @@
 
 #include "mdnpg/core/graph.hpp"
 #include "mdnpg/tabular/error.hpp"
+#include "support/common.hpp"
 
 namespace mdnpg::graph {
 namespace {
 
 const std::string kRef = MDNPG_REFERENCE_DATA_DIR;
-constexpr double kU = tol::kUnitRoundoff;
+using test::kU;
 
 TEST(GraphWeights, MetropolisMatchesItsDefinition) {
   const Graph g = star_graph(5);  // centre degree 4, leaves degree 1

@@ -22,7 +22,7 @@
 namespace mdnpg::core {
 namespace {
 
-AgentModels tiny_models(int n) {
+AgentModels tiny_method_models(int n) {
   AgentModels m;
   for (int i = 0; i < n; ++i)
     m.mdps.push_back(test::random_tiny_mdp(40 + static_cast<std::uint64_t>(i), {.S = 3, .A = 2, .H = 4}));
@@ -182,7 +182,7 @@ RunResult direct(const std::string& name, const AgentModels& m, const Communicat
 TEST(MethodRegistry, EveryMethodGivesTheRecordsOfItsDirectCall) {
   ASSERT_EQ(methods().size(), 11u);
   for (const auto& e : methods()) {
-    const auto m = tiny_models(e.single_agent ? 1 : 3);
+    const auto m = tiny_method_models(e.single_agent ? 1 : 3);
     const InProcessCommunicator comm(e.single_agent ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(1, 1))
                                                     : test::ring_W(3));
     const auto theta0 = initial_parameters(m);
@@ -205,10 +205,57 @@ TEST(MethodRegistry, EveryMethodGivesTheRecordsOfItsDirectCall) {
   }
 }
 
+TEST(MethodRegistry, ExactRecordsAtACadenceLeaveTheRunUnchanged) {
+  // RunControl::exact_every: K = 3 and K = 0 against K = 1 for every method. The iterates and the
+  // non-exact fields are bit-identical; the exact fields are those of K = 1 at t = 0, 3, 6, ...
+  // and at T, NaN elsewhere (every t for K = 0).
+  const auto exact_fields = [](const IterationRecord& r) {
+    return std::vector<double>{r.value_at_mean, r.grad_norm2_avg, r.grad_norm2_at_mean, r.estimator_error,
+                               r.mean_estimator_error};
+  };
+  for (const auto& e : methods()) {
+    const auto m = tiny_method_models(e.single_agent ? 1 : 3);
+    const InProcessCommunicator comm(e.single_agent ? Eigen::MatrixXd(Eigen::MatrixXd::Identity(1, 1))
+                                                    : test::ring_W(3));
+    const auto theta0 = initial_parameters(m);
+    const auto run_with = [&](int K) {
+      RunControl ctl;
+      ctl.exact_every = K;
+      return run_method(e.name, m, comm, theta0, kCommon, registry_values(e.name), ctl);
+    };
+    const RunResult every = run_with(1);
+    ASSERT_FALSE(every.status.diverged) << e.name;
+    for (int K : {3, 0}) {
+      SCOPED_TRACE(e.name + ", K = " + std::to_string(K));
+      const RunResult r = run_with(K);
+      ASSERT_FALSE(r.status.diverged);
+      EXPECT_EQ(r.theta_final, every.theta_final);
+      ASSERT_EQ(r.records.size(), every.records.size());
+      for (std::size_t t = 0; t < r.records.size(); ++t) {
+        const auto &x = r.records[t], &y = every.records[t];
+        const bool want_exact = K > 0 && (x.t % K == 0 || x.t == kCommon.iterations);
+        EXPECT_EQ(x.exact, want_exact) << "t " << x.t;
+        const auto fx = exact_fields(x), fy = exact_fields(y);
+        for (std::size_t k = 0; k < fx.size(); ++k) {
+          if (want_exact)
+            EXPECT_TRUE(same_bits(fx[k], fy[k])) << "t " << x.t << " field " << k;
+          else
+            EXPECT_TRUE(std::isnan(fx[k])) << "t " << x.t << " field " << k << " = " << fx[k];
+        }
+        for (const auto& [a, b] : {std::pair{x.consensus_error, y.consensus_error},
+                                   {x.direction_norm2, y.direction_norm2},
+                                   {x.step_norm2, y.step_norm2},
+                                   {x.omega_mean, y.omega_mean}})
+          EXPECT_TRUE(same_bits(a, b)) << "t " << x.t;
+      }
+    }
+  }
+}
+
 TEST(MethodRegistry, OwnOptionValuesReachTheRun) {
   // Negative control of the comparison above: the same call with an option at another value
   // gives another run, so the registry does not drop the values.
-  const auto m3 = tiny_models(3), m1 = tiny_models(1);
+  const auto m3 = tiny_method_models(3), m1 = tiny_method_models(1);
   const InProcessCommunicator ring(test::ring_W(3)), one(Eigen::MatrixXd::Identity(1, 1));
   for (const auto& [name, option, value] : {std::tuple{"mdnpg", "momentum", OptionValue(0.9)},
                                             {"mdnpg", "damping", OptionValue(0.5)},
@@ -408,7 +455,7 @@ TEST(MethodRegistry, EntriesAreConsistentAndDefaultsAreTheImplementations) {
 }
 
 TEST(MethodRegistry, SingleAgentMethodsRefuseSeveralAgents) {
-  const auto m = tiny_models(2);
+  const auto m = tiny_method_models(2);
   const InProcessCommunicator comm(Eigen::MatrixXd::Constant(2, 2, 0.5));
   for (const auto& e : methods()) {
     if (e.single_agent) {

@@ -18,30 +18,21 @@
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/exact.hpp"
 #include "support/models.hpp"
+#include "support/common.hpp"
+#include "support/enumeration.hpp"
 
 namespace mdnpg::core {
 namespace {
 using tabular::SoftmaxPolicy;
 using tabular::TrajectoryVisit;
-constexpr double u = tol::kUnitRoundoff;
+using test::kU;
 
 std::size_t uz(long long i) { return static_cast<std::size_t>(i); }
 
-Trajectory to_trajectory(const TrajectoryVisit& v) {
-  return {std::vector<int>(v.states.begin(), v.states.end()), std::vector<int>(v.actions.begin(), v.actions.end()),
-          std::vector<double>(v.rewards.begin(), v.rewards.end())};
-}
+using test::to_trajectory;
 
-double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
-  double e = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) e = std::max(e, std::abs(a[i] - b[i]));
-  return a.size() == b.size() ? e : INFINITY;
-}
-double max_abs(const std::vector<double>& a) {
-  double e = 0;
-  for (double x : a) e = std::max(e, std::abs(x));
-  return e;
-}
+using test::max_abs;
+using test::max_abs_diff;
 std::vector<double> random_vector(std::size_t n, double lo, double hi, Rng& rng) {
   std::vector<double> v(n);
   for (auto& x : v) x = rng.uniform(lo, hi);
@@ -84,15 +75,15 @@ Reference reference_gradients(const std::vector<Trajectory>& batch, const Softma
 }
 
 /// E_{tau ~ p(.|theta)}[f(tau)] by enumeration, with the summation error bound of its terms.
-struct Expectation {
+struct EnumeratedMean {
   std::vector<double> mean;
   double abs_sum = 0;
   long long terms = 0;
   double bound() const { return 8 * tol::sum_bound(uz(terms), abs_sum); }
 };
 template <class F>
-Expectation expectation(const tabular::TabularMdp& m, const SoftmaxPolicy<double>& theta, F f) {
-  Expectation e;
+EnumeratedMean enumerated_mean(const tabular::TabularMdp& m, const SoftmaxPolicy<double>& theta, F f) {
+  EnumeratedMean e;
   tabular::for_each_trajectory(m, theta, [&](const TrajectoryVisit& v) {
     const auto x = f(to_trajectory(v));
     if (e.mean.empty()) e.mean.assign(x.size(), 0.0);
@@ -161,7 +152,7 @@ TEST(ValuePropagation, SampledGradientsMatchTheIndependentFormula) {
   for (int b = 0; b < 3; ++b) batch.push_back(sample_trajectory(m, tab, rng));
   const auto g = sampled_saddle_gradients(batch, p, V, rho, m.gamma(), 0.3);
   const auto r = reference_gradients(batch, p, V, rho, m.gamma(), 0.3);
-  const double tolerance = 64 * u * (1 + max_abs(V) + max_abs(rho)) * (1 + max_abs(rho));
+  const double tolerance = 64 * kU * (1 + max_abs(V) + max_abs(rho)) * (1 + max_abs(rho));
   EXPECT_NEAR(g.value, r.value, tolerance);
   EXPECT_LE(max_abs_diff(g.grad_value, r.gV), tolerance);
   EXPECT_LE(max_abs_diff(g.grad_theta, r.gT), tolerance);
@@ -180,13 +171,13 @@ TEST(ValuePropagation, SampledGradientsAreUnbiasedWithTransitionsAsOnPolicySampl
     const double lambda = 0.4;
     const auto ex = exact_saddle_gradients(m, p, V, rho, lambda);
     const auto want = flat(ex.value, ex.grad_value, ex.grad_theta, ex.grad_dual);
-    const auto e = expectation(m, p, [&](const Trajectory& tau) {
+    const auto e = enumerated_mean(m, p, [&](const Trajectory& tau) {
       const auto g = sampled_saddle_gradients({tau}, p, V, rho, m.gamma(), lambda);
       return flat(g.value, g.grad_value, g.grad_theta, g.grad_dual);
     });
-    EXPECT_LE(max_abs_diff(e.mean, want), e.bound() + 64 * u * max_abs(want)) << "seed " << seed;
+    EXPECT_LE(max_abs_diff(e.mean, want), e.bound() + 64 * kU * max_abs(want)) << "seed " << seed;
     // Negative control: reading s^H as terminal (no bootstrap on the last transition) is biased.
-    const auto cut = expectation(m, p, [&](const Trajectory& tau) {
+    const auto cut = enumerated_mean(m, p, [&](const Trajectory& tau) {
       const auto g = reference_gradients({tau}, p, V, rho, m.gamma(), lambda, true);
       return flat(g.value, g.gV, g.gT, g.gR);
     });
@@ -244,7 +235,7 @@ TEST(ValuePropagation, RegularizedValueIsPolicyEvaluationOfTheSoftConsistency) {
       mean += tab.pi_row(s)[a] * delta[uz(s * 2 + a)];
       mean_other += tab.pi_row(s)[a] * other[uz(s * 2 + a)];
     }
-    EXPECT_LE(std::abs(mean), 64 * u * scale) << "s " << s;
+    EXPECT_LE(std::abs(mean), 64 * kU * scale) << "s " << s;
     EXPECT_GT(std::abs(mean_other), 1e-3) << "s " << s;
   }
   // Second route: the finite-horizon DP with the entropy frozen into the rewards, at a horizon
@@ -260,7 +251,7 @@ TEST(ValuePropagation, RegularizedValueIsPolicyEvaluationOfTheSoftConsistency) {
   double J = 0;
   for (int s = 0; s < 3; ++s) J += m.initial_distribution()[uz(s)] * Vpi[uz(s)];
   EXPECT_NEAR(tabular::value(long_h, p), J, 1e-12 * scale);
-  EXPECT_NEAR(value_propagation_objective(one_model(m), p.theta(), Vpi, lambda).regularized_value, J, 64 * u * scale);
+  EXPECT_NEAR(value_propagation_objective(one_model(m), p.theta(), Vpi, lambda).regularized_value, J, 64 * kU * scale);
 }
 
 TEST(ValuePropagation, TransitionDistributionIsTheHorizonAveragedOccupancyTimesPi) {
@@ -274,10 +265,10 @@ TEST(ValuePropagation, TransitionDistributionIsTheHorizonAveragedOccupancyTimesP
   double total = 0;
   for (int s = 0; s < 3; ++s)
     for (int a = 0; a < 2; ++a) {
-      EXPECT_NEAR(mu[uz(s * 2 + a)], an.average_occupancy[uz(s)] * tab.pi_row(s)[a], 16 * u);
+      EXPECT_NEAR(mu[uz(s * 2 + a)], an.average_occupancy[uz(s)] * tab.pi_row(s)[a], 16 * kU);
       total += mu[uz(s * 2 + a)];
     }
-  EXPECT_NEAR(total, 1.0, 16 * u);
+  EXPECT_NEAR(total, 1.0, 16 * kU);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -459,7 +450,7 @@ TEST(ValuePropagation, RecordsAndControlLikeTheOtherBaselines) {
                tabular::value(models.mdps[1], SoftmaxPolicy<double>(models.parametrization, theta0)) +
                tabular::value(models.mdps[2], SoftmaxPolicy<double>(models.parametrization, theta0))) /
                   3,
-              64 * u * 10);
+              64 * kU * 10);
   for (const auto& r : run.result.records) {
     EXPECT_TRUE(std::isnan(r.tracking_error) && std::isnan(r.tracker_identity_residual) && std::isnan(r.omega_mean) &&
                 std::isnan(r.estimator_error) && std::isnan(r.mean_estimator_error));

@@ -13,6 +13,7 @@
 #include "mdnpg/tabular/error.hpp"
 #include "support/graphs.hpp"
 #include "support/models.hpp"
+#include "support/checks.hpp"
 
 namespace mdnpg::proofs_checks {
 namespace {
@@ -77,11 +78,7 @@ std::vector<CheckResult> eq1(const RunInstance& r, const PaperConstants& c) {
   return check_ascent_step(AscentStep::Eq1, r, c);
 }
 
-int count(const std::vector<CheckResult>& res, Verdict v) {
-  int k = 0;
-  for (const auto& r : res) k += r.verdict == v;
-  return k;
-}
+using test::count_verdict;
 
 TEST(AscentChecksTest, ConditionRunsHaveTheLargestStepTheLemmaAllows) {
   for (const auto& r : inside_runs()) {
@@ -124,13 +121,13 @@ TEST(AscentChecksTest, LemmaAndEveryStepHoldWhereTheLemmaApplies) {
         EXPECT_GT(s.evaluated, 0) << label;
         EXPECT_EQ(s.violations, 0) << label << ": " << s.worst.witness << " lhs " << s.worst.lhs << " rhs "
                                    << s.worst.rhs;
-        EXPECT_EQ(count(res, Verdict::NotApplicable), 0) << label;  // the condition holds: everything evaluated
+        EXPECT_EQ(count_verdict(res, Verdict::NotApplicable), 0) << label;  // the condition holds: everything evaluated
         std::cout << "[ascent] " << label << " worst ratio " << s.worst_ratio << " (" << r.description.substr(0, 60)
                   << ")\n";
       }
     // The lemma's sum form: one result per prefix T = 0..T_run.
     EXPECT_EQ(check_lemma_ascent(r, c).size(), r.states.size());
-    for (const auto& [label, f] : kOutside) EXPECT_EQ(count(f(r, c), Verdict::NotApplicable), 1) << label;
+    for (const auto& [label, f] : kOutside) EXPECT_EQ(count_verdict(f(r, c), Verdict::NotApplicable), 1) << label;
   }
 }
 
@@ -189,7 +186,7 @@ TEST(AscentChecksTest, OutsideTheConditionTheLemmaIsNotApplicableButItsInequalit
             Verdict::Fails);  // the coefficient of ||d||^2 in step (c) is negative
   for (const auto& [label, f] : kConditional) {
     const auto res = f(r, c);
-    EXPECT_EQ(count(res, Verdict::NotApplicable), static_cast<int>(res.size())) << label;
+    EXPECT_EQ(count_verdict(res, Verdict::NotApplicable), static_cast<int>(res.size())) << label;
   }
   // Finding: the pathwise inequalities hold on this run anyway (informative, outside the proof).
   for (const auto& [label, f] : kOutside) {

@@ -13,18 +13,12 @@
 #include "mdnpg/tabular/exact.hpp"
 #include "support/graphs.hpp"
 #include "support/models.hpp"
+#include "support/agents.hpp"
 
 namespace mdnpg::proofs_checks {
 namespace {
 
-core::AgentModels tiny(int n) {
-  core::AgentModels m;
-  for (int i = 0; i < n; ++i)
-    m.mdps.push_back(
-        test::random_tiny_mdp(300 + static_cast<std::uint64_t>(i), {.S = 3, .A = 2, .H = 4, .gamma = 0.9}));
-  m.parametrization = tabular::SoftmaxParametrization::tabular(3, 2);
-  return m;
-}
+using test::tiny_agent_models;
 
 /// One paper-conforming tiny run (ring of 5, damped Fisher eps = 0.1), built once.
 const RunInstance& run() {
@@ -34,7 +28,7 @@ const RunInstance& run() {
     o.step_size = 0.05;
     o.seed = 8;
     o.preconditioner.damping = 0.1;
-    return make_run_instance(tiny(5), test::ring_W(5), o, test::random_theta(3, 6), "tiny ring");
+    return make_run_instance(tiny_agent_models(5), test::ring_W(5), o, test::random_theta(3, 6), "tiny ring");
   }();
   return r;
 }

@@ -9,18 +9,12 @@
 #include "mdnpg/tabular/error.hpp"
 #include "support/graphs.hpp"
 #include "support/models.hpp"
+#include "support/agents.hpp"
 
 namespace mdnpg::proofs_checks {
 namespace {
 
-core::AgentModels tiny(int n) {
-  core::AgentModels m;
-  for (int i = 0; i < n; ++i)
-    m.mdps.push_back(
-        test::random_tiny_mdp(300 + static_cast<std::uint64_t>(i), {.S = 3, .A = 2, .H = 4, .gamma = 0.9}));
-  m.parametrization = tabular::SoftmaxParametrization::tabular(3, 2);
-  return m;
-}
+using test::tiny_agent_models;
 
 using test::ring_W;
 
@@ -30,7 +24,7 @@ RunInstance instance(const Eigen::MatrixXd& W, double eta = 0.05) {
   o.step_size = eta;
   o.seed = 8;
   o.preconditioner.damping = 0.1;
-  return make_run_instance(tiny(static_cast<int>(W.rows())), W, o, test::random_theta(3, 6), "tiny ring");
+  return make_run_instance(tiny_agent_models(static_cast<int>(W.rows())), W, o, test::random_theta(3, 6), "tiny ring");
 }
 
 TEST(ChecksTest, StatementsHoldOnAPaperConformingRun) {

@@ -17,7 +17,7 @@ namespace {
 
 constexpr std::uint64_t kSeed = 11;
 
-CheckSummary only(const std::vector<CheckResult>& res, const std::string& equation_prefix) {
+CheckSummary summary_of(const std::vector<CheckResult>& res, const std::string& equation_prefix) {
   std::vector<CheckResult> sel;
   for (const auto& r : res)
     if (r.equation.rfind(equation_prefix, 0) == 0) sel.push_back(r);
@@ -31,9 +31,9 @@ TEST(ModelChecksTest, Grad2HoldsByFourRoutes) {
   EXPECT_EQ(s.violations, 0) << s.worst.equation << " " << s.worst.witness << " lhs " << s.worst.lhs << " tol "
                              << s.worst.tolerance;
   // every route was evaluated: FD per point, DP and enumeration per baseline
-  EXPECT_EQ(only(res, "grad V (B4) = central").evaluated, 3);
-  EXPECT_EQ(only(res, "E[g] (moment DP").evaluated, 9);
-  EXPECT_EQ(only(res, "E[g] (enumeration").evaluated, 9);
+  EXPECT_EQ(summary_of(res, "grad V (B4) = central").evaluated, 3);
+  EXPECT_EQ(summary_of(res, "E[g] (moment DP").evaluated, 9);
+  EXPECT_EQ(summary_of(res, "E[g] (enumeration").evaluated, 9);
 }
 
 TEST(ModelChecksTest, Grad2FailsForCorruptedEstimators) {
@@ -49,7 +49,7 @@ TEST(ModelChecksTest, Grad2FailsForCorruptedEstimators) {
     return v;
   };
   for (const auto& est : {undiscounted, flipped}) {
-    const auto s = only(check_grad2(pts, {0.0, 0.5}, est, "eq: grad2"), "E[g] (enumeration");
+    const auto s = summary_of(check_grad2(pts, {0.0, 0.5}, est, "eq: grad2"), "E[g] (enumeration");
     EXPECT_EQ(s.violations, s.evaluated);
     EXPECT_GT(s.evaluated, 0);
   }
@@ -60,7 +60,7 @@ TEST(ModelChecksTest, ImportantSamplingHoldsAndTheUnweightedEstimatorIsBiased) {
     const auto res = check_important_sampling(tiny_pairs(kSeed, 3, step), 0.5, paper_log_weight());
     const auto s = summarize(res);
     EXPECT_EQ(s.violations, 0) << s.worst.equation << " " << s.worst.witness;
-    const auto bias = only(res, "||E_new[g(.|theta_old)]");
+    const auto bias = summary_of(res, "||E_new[g(.|theta_old)]");
     EXPECT_EQ(bias.evaluated, 3);
     EXPECT_EQ(bias.violations, 0);
     EXPECT_GT(bias.worst.rhs, 1e3 * bias.worst.lhs);  // the bias is far from rounding level
@@ -82,19 +82,19 @@ TEST(ModelChecksTest, ImportantSamplingDynamicProgrammeRouteSeparatesWeightedAnd
   const auto s = summarize(res);
   EXPECT_EQ(s.evaluated, 4);
   EXPECT_EQ(s.violations, 0) << s.worst.equation << " " << s.worst.witness;
-  EXPECT_GT(only(res, "||E_new[g(.|theta_old)]").worst.rhs, 1e-3);  // the unweighted DP mean is biased
+  EXPECT_GT(summary_of(res, "||E_new[g(.|theta_old)]").worst.rhs, 1e-3);  // the unweighted DP mean is biased
 }
 
 TEST(ModelChecksTest, ImportantSamplingFailsWithTheSwappedRatio) {
   const auto res = check_important_sampling(tiny_pairs(kSeed, 3, 0.5), 0.5, swapped_log_weight());
-  EXPECT_EQ(only(res, "E_new[omega] = 1").violations, 3);
-  EXPECT_EQ(only(res, "E_new[omega g").violations, 3);
-  EXPECT_EQ(only(res, "Var(omega)").violations, 3);
+  EXPECT_EQ(summary_of(res, "E_new[omega] = 1").violations, 3);
+  EXPECT_EQ(summary_of(res, "E_new[omega g").violations, 3);
+  EXPECT_EQ(summary_of(res, "Var(omega)").violations, 3);
 }
 
 TEST(ModelChecksTest, ImportantSamplingIsNotApplicableWithoutAStep) {
   const auto res = check_important_sampling(tiny_pairs(kSeed, 1, 0.0), 0.0, paper_log_weight());
-  EXPECT_EQ(only(res, "||E_new[g(.|theta_old)]").worst.verdict, Verdict::NotApplicable);
+  EXPECT_EQ(summary_of(res, "||E_new[g(.|theta_old)]").worst.verdict, Verdict::NotApplicable);
 }
 
 TEST(ModelChecksTest, MomentumMeanRecursionHoldsAlongATinyRunAndFailsWithoutTheWeight) {
@@ -108,15 +108,15 @@ TEST(ModelChecksTest, MomentumMeanRecursionHoldsAlongATinyRunAndFailsWithoutTheW
 
 TEST(ModelChecksTest, NpgOptimizationQuadraticIsOffByOneHalf) {
   const auto res = check_npg_optimization(tiny_points(kSeed, 3), trajectory_fisher(), kSeed);
-  const auto paper = only(res, "lim_{s->0} KL(p_theta || p_{theta+s u}) / ((s u)");
-  const auto taylor = only(res, "lim_{s->0} KL(p_theta || p_{theta+s u}) / ((1/2)");
+  const auto paper = summary_of(res, "lim_{s->0} KL(p_theta || p_{theta+s u}) / ((s u)");
+  const auto taylor = summary_of(res, "lim_{s->0} KL(p_theta || p_{theta+s u}) / ((1/2)");
   EXPECT_EQ(paper.evaluated, 3);
   EXPECT_EQ(paper.violations, 3);  // the finding: KL ~ (1/2) delta^T F delta, not delta^T F delta
   EXPECT_NEAR(paper.worst.lhs, 0.5, 1e-5);
   EXPECT_EQ(taylor.violations, 0) << taylor.worst.witness;
   // negative control: the discounted Fisher in place of the trajectory one
-  const auto wrong = only(check_npg_optimization(tiny_points(kSeed, 3), discounted_fisher(), kSeed),
-                          "lim_{s->0} KL(p_theta || p_{theta+s u}) / ((1/2)");
+  const auto wrong = summary_of(check_npg_optimization(tiny_points(kSeed, 3), discounted_fisher(), kSeed),
+                                "lim_{s->0} KL(p_theta || p_{theta+s u}) / ((1/2)");
   EXPECT_EQ(wrong.violations, 3);
 }
 
@@ -210,12 +210,12 @@ TEST(ModelChecksTest, StationaryDistributionIsInvariant) {
 TEST(ModelChecksTest, DiscountedFimAsWrittenIsOffByOneOverOneMinusGamma) {
   const auto pts = tiny_points(kSeed, 3);
   const auto paper = check_discounted_fim(pts, false);
-  const auto d_rho = only(paper, "E[sum_h gamma^h psi psi^T] = E_{s~d_rho}");
+  const auto d_rho = summary_of(paper, "E[sum_h gamma^h psi psi^T] = E_{s~d_rho}");
   EXPECT_EQ(d_rho.evaluated, 3);
   EXPECT_EQ(d_rho.violations, 3);  // the finding
   EXPECT_NE(d_rho.worst.witness.find("= 10.0000000000000"), std::string::npos)
       << d_rho.worst.witness;  // ratio 1/(1-0.9)
-  const auto geo = only(paper, "E[sum_h gamma^h psi psi^T] = E_{H~Geo");
+  const auto geo = summary_of(paper, "E[sum_h gamma^h psi psi^T] = E_{H~Geo");
   EXPECT_EQ(geo.evaluated, 3);
   EXPECT_EQ(geo.violations, 0) << geo.worst.witness;
   const auto corrected = summarize(check_discounted_fim(pts, true));
@@ -231,9 +231,9 @@ TEST(ModelChecksTest, LemmaFimBlockDiagonalForTheProductPolicyOnly) {
   // negative control: the same per-agent coordinates with an interaction term
   const auto q = coupled_joint_softmax(cm.agent(0), cm.action_sizes(), p.theta, 1.5);
   const auto res = check_lemma_fim(q, p.param->agent_blocks(), cm.action_sizes());
-  EXPECT_EQ(only(res, "F_i(theta_i) is block diagonal").violations, 1);
-  EXPECT_GT(only(res, "F_i(theta_i) is block diagonal").worst.lhs, 1e-3);
-  EXPECT_EQ(only(res, "diagonal blocks").violations, 0);  // the marginal formula still holds
+  EXPECT_EQ(summary_of(res, "F_i(theta_i) is block diagonal").violations, 1);
+  EXPECT_GT(summary_of(res, "F_i(theta_i) is block diagonal").worst.lhs, 1e-3);
+  EXPECT_EQ(summary_of(res, "diagonal blocks").violations, 0);  // the marginal formula still holds
   // with c = 0 the coupled softmax is the product policy again
   const auto q0 = coupled_joint_softmax(cm.agent(0), cm.action_sizes(), p.theta, 0.0);
   EXPECT_EQ(summarize(check_lemma_fim(q0, p.param->agent_blocks(), cm.action_sizes())).violations, 0);

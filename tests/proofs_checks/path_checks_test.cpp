@@ -12,11 +12,12 @@
 #include "mdnpg/tabular/random.hpp"
 #include "support/graphs.hpp"
 #include "support/models.hpp"
+#include "support/checks.hpp"
 
 namespace mdnpg::proofs_checks {
 namespace {
 
-core::AgentModels tiny(int n, int S = 3, int A = 2, int H = 4) {
+core::AgentModels path_models(int n, int S = 3, int A = 2, int H = 4) {
   core::AgentModels m;
   for (int i = 0; i < n; ++i)
     m.mdps.push_back(
@@ -37,22 +38,18 @@ core::MdnpgOptions opts(double eta, double beta, int T, std::uint64_t seed, int 
 }
 
 const RunInstance& ring_run() {
-  static const RunInstance r = make_run_instance(tiny(5), test::ring_W(5), opts(0.05, 0.2, 12, 8),
+  static const RunInstance r = make_run_instance(path_models(5), test::ring_W(5), opts(0.05, 0.2, 12, 8),
                                                  test::random_theta(3, 6), "tiny ring, eta=0.05, beta=0.2");
   return r;
 }
 const RunInstance& ring_run_beta0() {
-  static const RunInstance r = make_run_instance(tiny(5), test::ring_W(5), opts(0.05, 0.0, 8, 9),
+  static const RunInstance r = make_run_instance(path_models(5), test::ring_W(5), opts(0.05, 0.0, 8, 9),
                                                  test::random_theta(4, 6), "tiny ring, eta=0.05, beta=0");
   return r;
 }
 
 int violations(const std::vector<CheckResult>& res) { return summarize(res).violations; }
-int count(const std::vector<CheckResult>& res, Verdict v) {
-  int k = 0;
-  for (const auto& x : res) k += x.verdict == v;
-  return k;
-}
+using test::count_verdict;
 
 // The tracker recomputed with y^{t+1} = W (y^t + v^t) (v^{t-1} never subtracted): the
 // "corrupted tracker" negative control.
@@ -107,14 +104,14 @@ TEST(PathChecksTest, Y1ExactValueMatchesMonteCarloOverTheInitialBatch) {
   const auto W = test::ring_W(5);
   const auto theta0 = test::random_theta(11, 6);
   const int R = 400, B = 2;
-  const auto probe = make_run_instance(tiny(5), W, opts(0.05, 0.2, 0, 1, B), theta0, "probe");
+  const auto probe = make_run_instance(path_models(5), W, opts(0.05, 0.2, 0, 1, B), theta0, "probe");
   const auto exact = exact_initial_tracking_error(probe);
   const double naive =
       core::consensus_error(probe.states[0].exact.grad_local * W.transpose());  // ||((W-J/n)(x)I) m||^2 alone
   double sum = 0, sum2 = 0;
   for (int k = 0; k < R; ++k) {
-    const auto r = make_run_instance(tiny(5), W, opts(0.05, 0.2, 0, derive_seed(77, static_cast<std::uint64_t>(k)), B),
-                                     theta0, "mc");
+    const auto r = make_run_instance(
+        path_models(5), W, opts(0.05, 0.2, 0, derive_seed(77, static_cast<std::uint64_t>(k)), B), theta0, "mc");
     EXPECT_NEAR(exact_initial_tracking_error(r), exact, 1e-12 * exact);  // the exact value does not depend on the batch
     const double x = core::consensus_error(r.states[0].y);
     sum += x;
@@ -196,7 +193,7 @@ TEST(PathChecksTest, ErrorYIsNotApplicableAtTheSuiteStepSizeAndHoldsInsideItsCon
     const auto ci = paper_constants(ri);
     EXPECT_EQ(check_error_y_condition(ri, ci).verdict, Verdict::Holds);
     const auto res = check_error_y(ri, ci, false);
-    EXPECT_EQ(count(res, Verdict::NotApplicable), 0);
+    EXPECT_EQ(count_verdict(res, Verdict::NotApplicable), 0);
     EXPECT_EQ(violations(res), 0) << summarize(res).worst.witness;
     EXPECT_EQ(res[0].label, "Error Y");
   }
@@ -251,8 +248,8 @@ TEST(PathChecksTest, Lemma6OnTheRecordedConsensusErrors) {
   const auto& r = ring_run();
   const auto c = paper_constants(r);
   const auto a = check_lemma6_on_run(r, c, false), b = check_lemma6_on_run(r, c, true);
-  EXPECT_EQ(count(a, Verdict::NotApplicable), 0);  // the premise (eq tmp1) holds pathwise
-  EXPECT_EQ(count(b, Verdict::NotApplicable), 0);  // the premise (eqErrorX) holds pathwise
+  EXPECT_EQ(count_verdict(a, Verdict::NotApplicable), 0);  // the premise (eq tmp1) holds pathwise
+  EXPECT_EQ(count_verdict(b, Verdict::NotApplicable), 0);  // the premise (eqErrorX) holds pathwise
   EXPECT_EQ(violations(a), 0);
   EXPECT_EQ(violations(b), 0);
   auto bad = c;
@@ -267,7 +264,7 @@ TEST(PathChecksTest, AccumulatedErrorsOutsideAndInsideTheirConditions) {
   Ensemble e;
   e.description = "tiny ring ensemble, eta = 0.05";
   for (int k = 0; k < 6; ++k)
-    e.runs.push_back(make_run_instance(tiny(5), test::ring_W(5),
+    e.runs.push_back(make_run_instance(path_models(5), test::ring_W(5),
                                        opts(0.05, 0.2, 6, derive_seed(31, static_cast<std::uint64_t>(k))),
                                        test::random_theta(3, 6), "tiny ring #" + std::to_string(k)));
   const auto c = ensemble_constants(e);
@@ -334,7 +331,7 @@ TEST(PathChecksTest, AccumulatedErrorXPathwiseFailsWithAnOverstatedMuF) {
 // ------------------------------------------------------------------ Lemma 8 of Jiang
 TEST(PathChecksTest, RecursionIdentityByJointEnumerationAndSwappedRatio) {
   // n = 2 agents on tiny models (S = 2, A = 2, H = 2): 32 trajectories each, 1024 joint.
-  const auto m = tiny(2, 2, 2, 2);
+  const auto m = path_models(2, 2, 2, 2);
   Eigen::MatrixXd th(4, 2), th1(4, 2), v(4, 2);
   const auto a = test::random_theta(21, 8), b = test::random_theta(22, 8), w = test::random_theta(23, 8, 3.0);
   for (int k = 0; k < 8; ++k) {
@@ -379,7 +376,7 @@ TEST(PathChecksTest, LemmaEightMonteCarloHoldsAndFailsWithUnderstatedConstants) 
   Ensemble e;
   e.description = "tiny ring ensemble, eta = 0.05";
   for (int k = 0; k < 6; ++k)
-    e.runs.push_back(make_run_instance(tiny(5), test::ring_W(5),
+    e.runs.push_back(make_run_instance(path_models(5), test::ring_W(5),
                                        opts(0.05, 0.2, 6, derive_seed(41, static_cast<std::uint64_t>(k))),
                                        test::random_theta(3, 6), "tiny ring #" + std::to_string(k)));
   const auto c = ensemble_constants(e);
@@ -396,7 +393,7 @@ TEST(PathChecksTest, LemmaEightMonteCarloHoldsAndFailsWithUnderstatedConstants) 
   Ensemble e0;
   e0.description = "tiny ring ensemble, eta = 0.05, beta = 0";
   for (int k = 0; k < 40; ++k)  // heavy-tailed sums (importance weights): R = 16 does not resolve them
-    e0.runs.push_back(make_run_instance(tiny(5), test::ring_W(5),
+    e0.runs.push_back(make_run_instance(path_models(5), test::ring_W(5),
                                         opts(0.05, 0.0, 4, derive_seed(43, static_cast<std::uint64_t>(k))),
                                         test::random_theta(3, 6), "tiny ring beta 0 #" + std::to_string(k)));
   auto bad0 = ensemble_constants(e0);

@@ -23,7 +23,7 @@
 namespace mdnpg::proofs_checks {
 namespace {
 
-std::map<std::string, double>& worst() {
+std::map<std::string, double>& ascent_worst() {
   static std::map<std::string, double> w;
   return w;
 }
@@ -100,14 +100,15 @@ RC_GTEST_PROP(AscentProperties, LemmaAndItsStepsHoldWithinTheCondition, ()) {
       RC_FAIL(s.label + " fails: " + s.worst.witness + " (S=" + std::to_string(S) + ", A=" + std::to_string(A) +
               ", H=" + std::to_string(H) + ", n=" + std::to_string(n) + ", W kind " + std::to_string(kind) + ")");
     RC_ASSERT(s.verdict != Verdict::NotApplicable);
-    auto& w = worst()[s.label];
+    auto& w = ascent_worst()[s.label];
     w = std::max(w, s.worst_ratio);
   }
   RC_ASSERT(summarize(check_jensen_dbar(r)).violations == 0);
 }
 
 TEST(AscentProperties, ReportWorstRatios) {
-  for (const auto& [label, w] : worst()) std::cout << "[ascent property] " << label << ": worst ratio " << w << "\n";
+  for (const auto& [label, w] : ascent_worst())
+    std::cout << "[ascent property] " << label << ": worst ratio " << w << "\n";
   SUCCEED();
 }
 

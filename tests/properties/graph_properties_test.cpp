@@ -18,6 +18,7 @@
 #include "mdnpg/core/graph.hpp"
 #include "mdnpg/testing/generators.hpp"
 #include "mdnpg/tabular/error.hpp"
+#include "support/common.hpp"
 
 namespace mdnpg::graph {
 
@@ -32,7 +33,7 @@ void showValue(SolveStatus s, std::ostream& os) { os << status_name(s); }
 
 namespace {
 
-constexpr double kU = tol::kUnitRoundoff;
+using test::kU;
 
 // ------------------------------------------------------------------------------------------
 // Generators.

@@ -20,7 +20,7 @@
 namespace mdnpg::proofs_checks {
 namespace {
 
-std::map<std::string, double>& worst() {
+std::map<std::string, double>& model_worst() {
   static std::map<std::string, double> w;
   return w;
 }
@@ -32,7 +32,7 @@ void assert_holds(const std::vector<CheckResult>& res) {
       RC_FAIL(r.label + ": " + r.equation + " lhs " + std::to_string(r.lhs) + " rhs " + std::to_string(r.rhs) +
               " tol " + std::to_string(r.tolerance) + " at " + r.witness);
     if (r.verdict == Verdict::NotApplicable) continue;
-    auto& w = worst()[r.label];
+    auto& w = model_worst()[r.label];
     w = std::max(w, r.tolerance > 0 ? std::abs(r.lhs - r.rhs) / r.tolerance : 0.0);
   }
 }
@@ -116,7 +116,7 @@ RC_GTEST_PROP(ModelProperties, GradientTrackingTracksTheAverage, ()) {
 }
 
 TEST(ModelProperties, ZReportWorstRatios) {
-  for (const auto& [label, w] : worst())
+  for (const auto& [label, w] : model_worst())
     std::cout << "  worst |lhs - rhs| / tolerance for " << label << ": " << w << "\n";
   SUCCEED();
 }

@@ -12,22 +12,17 @@
 
 #include "mdnpg/reports/escape.hpp"
 #include "mdnpg/reports/plot.hpp"
+#include "support/common.hpp"
 
 namespace mdnpg::reports {
 namespace {
 namespace fs = std::filesystem;
 
-const std::string kHostile =
-    "</script><script>alert(1)</script>\"; system(\"rm\") ' ; system('touch PWNED') \n set output 'x'";
+using test::kHostile;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream os;
-  os << f.rdbuf();
-  return os.str();
-}
+using test::slurp;
 
-fs::path fresh_dir(const std::string& name) {
+fs::path fresh_plot_dir(const std::string& name) {
   const auto p = fs::temp_directory_path() / ("mdnpg-plot-test-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
@@ -124,7 +119,7 @@ TEST(Plot, ScriptAndData) {
 
 TEST(Plot, RendersSvgPngPdfAndHostileNamesStayInert) {
   if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed (apt-get install gnuplot-nox)";
-  const auto dir = fresh_dir("render");
+  const auto dir = fresh_plot_dir("render");
   const auto r = render(sample("fig"), dir.string());
   ASSERT_TRUE(r.rendered) << r.message;
   for (const char* ext : {".dat", ".gp", ".svg", ".png", ".pdf"})
@@ -147,7 +142,7 @@ TEST(Plot, RendersSvgPngPdfAndHostileNamesStayInert) {
 
 TEST(Plot, HeatmapRendersAnEmbeddedImage) {
   if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
-  const auto dir = fresh_dir("heat");
+  const auto dir = fresh_plot_dir("heat");
   Heatmap h{"fisher", "Fisher matrix F(theta)", "column", "row", {{1, 0.5, 0}, {0.5, 2, 0.1}, {0, 0.1, 3}}};
   const auto r = render(h, dir.string());
   ASSERT_TRUE(r.rendered) << r.message;
@@ -159,7 +154,7 @@ TEST(Plot, HeatmapRendersAnEmbeddedImage) {
 }
 
 TEST(Plot, MissingGnuplotIsReportedAndTheScriptStays) {
-  const auto dir = fresh_dir("missing");
+  const auto dir = fresh_plot_dir("missing");
   ::setenv("MDNPG_GNUPLOT", "mdnpg-no-such-gnuplot-program", 1);
   const auto r = render(sample("fig"), dir.string());
   ::unsetenv("MDNPG_GNUPLOT");

@@ -18,6 +18,7 @@
 #include "mdnpg/reports/rate_document.hpp"
 #include "mdnpg/reports/report.hpp"
 #include "mdnpg/verify/rate.hpp"
+#include "support/common.hpp"
 
 namespace mdnpg::reports {
 namespace {
@@ -26,14 +27,9 @@ using json = nlohmann::json;
 
 fs::path data_dir() { return fs::path(MDNPG_REFERENCE_DATA_DIR) / ".." / ".." / "reports" / "data"; }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream os;
-  os << f.rdbuf();
-  return os.str();
-}
+using test::slurp;
 
-fs::path fresh_dir(const std::string& name) {
+fs::path fresh_document_dir(const std::string& name) {
   const auto p = fs::temp_directory_path() / ("mdnpg-rate-document-test-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
@@ -51,7 +47,7 @@ json tiny_study(verify::RateScheduleKind schedule, const std::string& name) {
   o.iterations = {4, 16};
   o.topologies = {"ring"};
   o.seeds = 2;
-  const auto dir = fresh_dir(name);
+  const auto dir = fresh_document_dir(name);
   const auto res = verify::run_rate_study(o, dir.string());
   fs::remove_all(dir);
   return verify::to_json(o, res);
@@ -165,7 +161,7 @@ TEST(RateDocument, MalformedDocumentsAreRejectedNamingTheField) {
 }
 
 TEST(RateDocument, TheReportDrawsTheClaimedExponentOfTheDocument) {
-  const auto in = fresh_dir("claimed");
+  const auto in = fresh_document_dir("claimed");
   fs::create_directories(in);
   json doc = tiny_study(verify::RateScheduleKind::Practical, "claimed-study");
   const auto reference_of = [&](const json& d) {

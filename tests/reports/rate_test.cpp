@@ -14,6 +14,7 @@
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/random.hpp"
 #include "mdnpg/verify/rate.hpp"
+#include "support/common.hpp"
 
 namespace mdnpg::verify {
 namespace {
@@ -169,25 +170,20 @@ RateStudyOptions tiny() {
   return o;
 }
 
-fs::path fresh_dir(const std::string& name) {
+fs::path fresh_rate_dir(const std::string& name) {
   const auto p = fs::temp_directory_path() / ("mdnpg-rate-test-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream os;
-  os << f.rdbuf();
-  return os.str();
-}
+using test::slurp;
 
 TEST(RateStudy, CellsAndFits) {
   const auto o = tiny();
   const auto cells = enumerate_cells(o);
   ASSERT_EQ(cells.size(), 16u);            // 2 algorithms x 2 (n) x 2 (T) x 2 seeds
   EXPECT_EQ(cells[0].topology, "single");  // n = 1: W = [1], shared by all topologies
-  const auto dir = fresh_dir("fits");
+  const auto dir = fresh_rate_dir("fits");
   const auto res = run_rate_study(o, dir.string());
   ASSERT_EQ(res.cells.size(), cells.size());
   for (const auto& c : res.cells) {
@@ -249,7 +245,7 @@ TEST(RateStudy, CellsAndFits) {
 
 TEST(RateStudy, ResumeAfterInterruptionGivesIdenticalBytes) {
   const auto o = tiny();
-  const auto dir = fresh_dir("resume");
+  const auto dir = fresh_rate_dir("resume");
   const auto full = run_rate_study(o, dir.string());
   const std::string expected = to_json(o, full).dump(1) + to_csv(full);
   EXPECT_EQ(full.cells_from_disk, 0);
@@ -280,7 +276,7 @@ TEST(RateStudy, ResumeAfterInterruptionGivesIdenticalBytes) {
 
 TEST(RateStudy, ACellOfAnotherCodeVersionIsRecomputed) {
   const auto o = tiny();
-  const auto dir = fresh_dir("version");
+  const auto dir = fresh_rate_dir("version");
   const auto full = run_rate_study(o, dir.string());
   const std::string expected = to_json(o, full).dump(1) + to_csv(full);
   const auto cells = enumerate_cells(o);
@@ -315,7 +311,7 @@ TEST(RateStudy, ACellOfAnotherCodeVersionIsRecomputed) {
 
 TEST(RateStudy, ThreadCountDoesNotChangeResults) {
   auto o = tiny();
-  const auto a = fresh_dir("threads1"), b = fresh_dir("threads3");
+  const auto a = fresh_rate_dir("threads1"), b = fresh_rate_dir("threads3");
   o.threads = 1;
   const auto r1 = run_rate_study(o, a.string());
   o.threads = 3;
@@ -474,7 +470,7 @@ TEST(TheoremSchedule, StudyRecordsTheConditionsAndResumes) {
   auto o = tiny();
   o.algorithms = {RateAlgorithm::Mdnpg};
   o.schedule = RateScheduleKind::Theorem;
-  const auto dir = fresh_dir("theorem");
+  const auto dir = fresh_rate_dir("theorem");
   const auto res = run_rate_study(o, dir.string());
   ASSERT_EQ(res.cells.size(), 8u);
   for (const auto& c : res.cells) {

@@ -14,22 +14,18 @@
 #include "mdnpg/reports/plot.hpp"
 #include "mdnpg/reports/report.hpp"
 #include "mdnpg/verify/rate.hpp"
+#include "support/common.hpp"
 
 namespace mdnpg::reports {
 namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-const std::string kHostile = "</script><script>alert(1)</script>\"; system(\"rm\")";
+const std::string kHostileHtml = "</script><script>alert(1)</script>\"; system(\"rm\")";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream os;
-  os << f.rdbuf();
-  return os.str();
-}
+using test::slurp;
 
-fs::path fresh_dir(const std::string& name) {
+fs::path fresh_report_dir(const std::string& name) {
   const auto p = fs::temp_directory_path() / ("mdnpg-report-test-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
@@ -42,7 +38,7 @@ void put(const fs::path& p, const json& j) {
 
 /// DIR with rate.json from a real (tiny) sweep, a check.json and experiments/.
 fs::path make_inputs(const std::string& name) {
-  const auto dir = fresh_dir(name);
+  const auto dir = fresh_report_dir(name);
   verify::RateStudyOptions o;
   o.algorithms = {verify::RateAlgorithm::Mdnpg, verify::RateAlgorithm::Mdpgt};
   o.agents = {1, 3};
@@ -52,24 +48,24 @@ fs::path make_inputs(const std::string& name) {
   const auto res = verify::run_rate_study(o, (dir / "study").string());
   put(dir / "rate.json", verify::to_json(o, res));
   put(dir / "check.json", {{"statements",
-                            {{{"label", kHostile},
+                            {{{"label", kHostileHtml},
                               {"kind", "inequality"},
                               {"verdict", "holds"},
                               {"worst_ratio", 0.5},
-                              {"worst", {{"witness", "t = 3 " + kHostile}}},
+                              {"worst", {{"witness", "t = 3 " + kHostileHtml}}},
                               {"reference", "Lemma x"}},
                              {{"label", "err"}, {"verdict", "error"}, {"error", "boom"}}}},
                            {"summary", {{"statements", 2}}}});
   put(dir / "experiments" / "curves.json",
       {{"kind", "figure"},
-       {"id", "curves " + kHostile},
-       {"title", "Learning curves " + kHostile},
+       {"id", "curves " + kHostileHtml},
+       {"title", "Learning curves " + kHostileHtml},
        {"x_label", "t"},
        {"y_label", "V"},
        {"log_x", false},
        {"log_y", false},
        {"series",
-        {{{"name", kHostile},
+        {{{"name", kHostileHtml},
           {"x", {0, 1, 2}},
           {"mean", {0.1, 0.2, 0.4}},
           {"lo", {0.0, 0.1, 0.3}},
@@ -78,8 +74,8 @@ fs::path make_inputs(const std::string& name) {
   put(dir / "experiments" / "more.json",
       json::array({{{"kind", "table"},
                     {"id", "t1"},
-                    {"title", "A table " + kHostile},
-                    {"columns", {"a", kHostile}},
+                    {"title", "A table " + kHostileHtml},
+                    {"columns", {"a", kHostileHtml}},
                     {"rows", {{1.5, "x|y"}, {nullptr, true}}}},
                    {{"kind", "heatmap"}, {"id", "fisher"}, {"title", "F"}, {"matrix", {{1, 0.2}, {0.2, 2}}}}}));
   return dir;
@@ -88,7 +84,7 @@ fs::path make_inputs(const std::string& name) {
 TEST(Report, FromATinySweep) {
   if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed (apt-get install gnuplot-nox)";
   const auto in = make_inputs("in");
-  const auto out = fresh_dir("out");
+  const auto out = fresh_report_dir("out");
   const auto data = load_report(in.string());
   EXPECT_EQ(data.inputs.size(), 4u);
   const auto res = write_report(data, out.string());
@@ -171,7 +167,7 @@ TEST(Report, FromATinySweep) {
   for (const auto& e : fs::directory_iterator(out / "figures"))
     if (e.path().filename().string().rfind("exp_curves", 0) == 0 && e.path().extension() == ".gp") gp = slurp(e.path());
   ASSERT_FALSE(gp.empty());
-  EXPECT_NE(gp.find("title '" + escape_gnuplot(kHostile) + "'"), std::string::npos);
+  EXPECT_NE(gp.find("title '" + escape_gnuplot(kHostileHtml) + "'"), std::string::npos);
   // The rate fits table is in the report.
   EXPECT_NE(html.find("Log-log slopes"), std::string::npos);
   EXPECT_NE(html.find("n at T = 16"), std::string::npos);
@@ -180,7 +176,7 @@ TEST(Report, FromATinySweep) {
 }
 
 void expect_rejected(const fs::path& in, const std::string& file_part) {
-  const auto out = fresh_dir("rejected");
+  const auto out = fresh_report_dir("rejected");
   try {
     const auto d = load_report(in.string());
     ADD_FAILURE() << "accepted an invalid input";
@@ -192,11 +188,11 @@ void expect_rejected(const fs::path& in, const std::string& file_part) {
 }
 
 TEST(Report, InvalidInputsAreRejectedBeforeWriting) {
-  expect_rejected(fresh_dir("nonexistent"), "nonexistent");
-  const auto empty = fresh_dir("empty");
+  expect_rejected(fresh_report_dir("nonexistent"), "nonexistent");
+  const auto empty = fresh_report_dir("empty");
   fs::create_directories(empty);
   expect_rejected(empty, "empty");  // no results file at all
-  const auto bad = fresh_dir("bad");
+  const auto bad = fresh_report_dir("bad");
   put(bad / "experiments" / "x.json",
       {{"kind", "figure"}, {"id", "x"}, {"series", {{{"name", "a"}, {"x", {1, 2}}, {"mean", {1}}}}}});
   expect_rejected(bad, "experiments/x.json");
@@ -224,7 +220,7 @@ TEST(Report, InvalidInputsAreRejectedBeforeWriting) {
 }
 
 TEST(Report, AnIndexFileOrdersTheExperimentFiles) {
-  const auto in = fresh_dir("ordered");
+  const auto in = fresh_report_dir("ordered");
   auto figure = [](const std::string& id) {
     return json{{"kind", "figure"},
                 {"id", id},
@@ -260,7 +256,7 @@ TEST(Report, AnIndexFileOrdersTheExperimentFiles) {
 }
 
 TEST(Report, TheSummaryListsFailingAndVacuousClaimsWithLinks) {
-  const auto in = fresh_dir("summary");
+  const auto in = fresh_report_dir("summary");
   put(in / "check.json",
       {{"statements",
         {{{"label", "a claim that fails"},

@@ -9,14 +9,15 @@
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/exact.hpp"
 #include "support/models.hpp"
+#include "support/common.hpp"
 
 namespace mdnpg::tabular {
 namespace {
+using test::kU;
 using test::max_mollified_error;
 using test::random_theta;
 using test::random_tiny_mdp;
 using test::TinySpec;
-constexpr double u = tol::kUnitRoundoff;
 
 std::vector<double> dense(const BlockFisher<double>& F) { return F.to_dense(); }
 
@@ -26,7 +27,7 @@ TEST(ExactTest, GradientMatchesCentralDifferences) {
     const auto theta = random_theta(seed, 12);
     const auto g = policy_gradient(m, tabular_softmax(4, 3, theta));
     for (std::size_t k = 0; k < theta.size(); ++k) {
-      const double h = std::cbrt(2 * u) * std::max(1.0, std::abs(theta[k]));
+      const double h = std::cbrt(2 * kU) * std::max(1.0, std::abs(theta[k]));
       auto tp = theta, tm = theta;
       tp[k] += h;
       tm[k] -= h;
@@ -97,7 +98,7 @@ TEST(ExactTest, FisherIsSymmetricPsdAndCrossTermsVanish) {
       nx += x[i] * x[i];
       for (std::size_t j = 0; j < d; ++j) q += x[i] * F[i * d + j] * x[j];
     }
-    EXPECT_GE(q, -static_cast<double>(d * d) * u * nx);
+    EXPECT_GE(q, -static_cast<double>(d * d) * kU * nx);
   }
   // eq. `fim 2`: E[S S^T] = E[sum_h psi psi^T] = H F (the cross terms vanish in expectation).
   const auto en = enumerate_trajectories(m, pol);
@@ -134,7 +135,7 @@ TEST(ExactTest, ImportanceWeightMomentBeyondDoubleRangeIsInfinityNotNaN) {
   const Quad w2q = importance_weight_moment(m, pq, qq, 2.0);
   EXPECT_NEAR(to_double(log(w2q)), 2000.0 + std::log(0.25), 1e-12);
   // Negative control: at equal parameters the weight is 1 and its second moment 1.
-  EXPECT_NEAR(importance_weight_moment(m, p, p, 2.0), 1.0, 4 * u);
+  EXPECT_NEAR(importance_weight_moment(m, p, p, 2.0), 1.0, 4 * kU);
 }
 
 TEST(ExactTest, ReinforceMeanIsTheGradientForAnyBaseline) {
@@ -191,7 +192,7 @@ TEST(ExactTest, HessianByDualNumbersEqualsEnumerationAndDifferencesOfTheGradient
   EXPECT_LT(max_mollified_error(Hd, en.hessian), tol::sum_bound(3888 + 9, 50.0));
   const std::size_t d = 6;
   for (std::size_t k = 0; k < d; ++k) {
-    const double h = std::cbrt(2 * u);
+    const double h = std::cbrt(2 * kU);
     auto tp = th, tm = th;
     tp[k] += h;
     tm[k] -= h;

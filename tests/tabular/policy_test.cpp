@@ -8,10 +8,11 @@
 #include "mdnpg/tabular/exact.hpp"
 #include "mdnpg/tabular/policy.hpp"
 #include "support/models.hpp"
+#include "support/common.hpp"
 
 namespace mdnpg::tabular {
 namespace {
-constexpr double u = tol::kUnitRoundoff;
+using test::kU;
 
 TEST(PolicyTest, LogitsOfOneThousandDoNotOverflow) {
   const auto p = tabular_softmax<double>(1, 3, {1000.0, 999.0, -1000.0});
@@ -20,11 +21,11 @@ TEST(PolicyTest, LogitsOfOneThousandDoNotOverflow) {
   p.probabilities(0, pi);
   // log pi = logit - lse; lse = 1000 + log(1 + e^-1) exactly up to rounding of a size-1000 sum.
   const double lse = 1000.0 + std::log1p(std::exp(-1.0));
-  EXPECT_NEAR(lp[0], 1000.0 - lse, 4 * u * 1000);
-  EXPECT_NEAR(lp[2], -1000.0 - lse, 4 * u * 2000);
+  EXPECT_NEAR(lp[0], 1000.0 - lse, 4 * kU * 1000);
+  EXPECT_NEAR(lp[2], -1000.0 - lse, 4 * kU * 2000);
   EXPECT_TRUE(std::isfinite(lp[2]));
   EXPECT_EQ(pi[2], 0.0);  // e^-2000 underflows to 0 in the probability, not in its log
-  EXPECT_NEAR(pi[0] + pi[1], 1.0, 4 * u);
+  EXPECT_NEAR(pi[0] + pi[1], 1.0, 4 * kU);
 }
 
 TEST(PolicyTest, ScoreAndHessianMatchFiniteDifferencesOfLogPi) {
@@ -36,7 +37,7 @@ TEST(PolicyTest, ScoreAndHessianMatchFiniteDifferencesOfLogPi) {
     for (int a = 0; a < A; ++a) {
       const auto g = p.score(s, a);
       for (std::size_t k = 0; k < th.size(); ++k) {
-        const double h = std::cbrt(2 * u);
+        const double h = std::cbrt(2 * kU);
         auto tp = th, tm = th;
         tp[k] += h;
         tm[k] -= h;
@@ -69,7 +70,7 @@ TEST(PolicyTest, ProductSoftmaxIsTheProductOfAgentSoftmaxes) {
     };
     for (int a1 = 0; a1 < 2; ++a1)
       for (int a2 = 0; a2 < 3; ++a2)  // joint index a = a1 * A_2 + a2 (agent 1 most significant)
-        EXPECT_NEAR(pj[static_cast<std::size_t>(a1 * 3 + a2)], agent(0, a1) * agent(1, a2), 8 * u);
+        EXPECT_NEAR(pj[static_cast<std::size_t>(a1 * 3 + a2)], agent(0, a1) * agent(1, a2), 8 * kU);
   }
   EXPECT_EQ(par->agent_blocks().size(), 2u);
   EXPECT_EQ(par->agent_blocks()[1].offset, 6);
@@ -113,7 +114,7 @@ TEST(PolicyTest, ProductFisherHasNoCrossAgentBlocks) {
       const bool same_agent = (i < 4) == (j < 4);
       (same_agent ? diag : cross) = std::max(same_agent ? diag : cross, std::abs(F[i * d + j]));
     }
-  EXPECT_LT(cross, 4 * 4 * u);
+  EXPECT_LT(cross, 4 * 4 * kU);
   EXPECT_GT(diag, 0.01);
 }
 

@@ -21,8 +21,8 @@
 #include "text_util.hpp"
 
 namespace mdnpg::cli {
-namespace {
 using json = nlohmann::json;
+namespace {
 using namespace mdnpg::proofs_checks;
 
 std::string csv_field(const std::string& s) {

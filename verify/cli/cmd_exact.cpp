@@ -17,8 +17,8 @@
 #include "text_util.hpp"
 
 namespace mdnpg::cli {
-namespace {
 using json = nlohmann::json;
+namespace {
 using namespace mdnpg::tabular;
 std::size_t uz(long long x) { return static_cast<std::size_t>(x); }
 

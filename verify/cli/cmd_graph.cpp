@@ -261,8 +261,9 @@ Command make_graph_command() {
     app.add_flag("--connected", o.connected, "random graphs: resample until connected");
     app.add_option("--max-attempts", o.max_attempts, "random graphs: samples allowed with --connected (default 100)");
     app.add_option("--engine", o.engine,
-                   "dense (exact, Eigen), sparse (matrix-free Lanczos, Spectra) or auto "
-                   "(dense iff n <= 2000; default)");
+                   "dense (exact, Eigen), sparse (matrix-free Lanczos, Spectra), circulant (the closed-form "
+                   "spectrum of a circulant W: rings, tori) or auto (dense iff n <= 2000, else circulant when W "
+                   "is circulant, else sparse; default)");
     app.add_option("--tol", o.tol, "sparse engine: relative residual tolerance (default 1e-10)");
     app.add_option("--max-restarts", o.max_restarts,
                    "sparse engine: restart limit (default 0 = automatic work budget)");

@@ -15,8 +15,8 @@
 #include "spec.hpp"
 
 namespace mdnpg::cli {
-namespace {
 using json = nlohmann::json;
+namespace {
 
 core::TraceLevel trace_level(const std::string& name) {
   return name == "exact"  ? core::TraceLevel::Exact
@@ -54,6 +54,10 @@ int run_command(const std::vector<std::string>& given_args, std::ostream& out, s
   const json cfg = run_config(o, g, models.mdps[0].horizon(), output_index);
   const core::InProcessCommunicator comm(g.W);
   core::RunControl ctl;
+  if (o.exact_every < 0)
+    throw InvalidInput("options", "--exact-every", "", std::to_string(o.exact_every),
+                       ">= 0 (0: no exact records; K: at t = 0, K, 2K, ..., T)");
+  ctl.exact_every = o.exact_every;
   const bool tty = ::isatty(2) != 0;
   if (tty)
     ctl.progress = [&err](int t, int T) {
@@ -68,6 +72,9 @@ int run_command(const std::vector<std::string>& given_args, std::ostream& out, s
   };
   std::unique_ptr<core::TraceWriter> trace;
   ctl.exact_detail = !o.trace.empty() && level == core::TraceLevel::Exact;
+  if (ctl.exact_detail && o.exact_every != 1)
+    throw InvalidInput("options", "--exact-every", "", std::to_string(o.exact_every),
+                       "1 with --trace-level exact (its exact detail is per iteration)");
   std::vector<double> theta_out;
   ctl.on_iteration = [&](const core::IterationRecord& r, const core::IterationState& st) {
     if (!o.trace.empty()) {

@@ -99,6 +99,10 @@ void add_run_options(CLI::App& app, RunOptions& o) {
       if (!s.choices.empty()) opt->check(CLI::IsMember(s.choices));
     }
   }
+  app.add_option("--exact-every", o.exact_every,
+                 "exact records at a cadence: V and grad V at the mean and the copies and the estimator errors "
+                 "at t = 0, K, 2K, ... and T only (null elsewhere); 0: none. The run itself is the same for "
+                 "every K (default 1)");
   app.add_option("--csv", o.csv, "write the per-iteration records as CSV");
   app.add_option("--json", o.json_file, "write configuration and records as JSON");
   app.add_option("--trace", o.trace, "write a binary trace as the run goes (mdnpg trace FILE exports it)");

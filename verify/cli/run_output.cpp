@@ -7,8 +7,8 @@
 #include "run_parts.hpp"
 
 namespace mdnpg::cli {
-namespace {
 using json = nlohmann::json;
+namespace {
 
 json record_json(const core::IterationRecord& r) {
   return {{"t", r.t},
@@ -66,6 +66,7 @@ json run_config(const RunOptions& o, const RunGraph& g, int horizon, std::pair<i
               {"baseline", o.common.baseline},
               {"threads", o.common.threads},
               {"seed", o.common.seed},
+              {"exact_every", o.exact_every},
               {"output_rule", {{"agent", output_index.first}, {"iteration", output_index.second}}}};
   if (!o.model_files.empty()) cfg["models"] = o.model_files;  // the user's files, one per agent
   // Every method option of the registry, under its name with '_' for '-' (momentum, ppo_clip, ...).
@@ -97,10 +98,17 @@ void write_run_outputs(const RunOptions& o, const json& cfg, const core::RunResu
           << r.grad_norm2_avg << "  " << std::setw(10) << r.consensus_error << " " << std::setw(10) << r.tracking_error
           << "  " << std::setw(14) << r.estimator_error << "\n";
   double avg = 0;
-  for (const auto& r : res.records) avg += r.grad_norm2_avg / static_cast<double>(res.records.size());
-  if (!res.records.empty())
-    out << "E||grad V(theta_out)||^2 for this run (theta_out uniform over i and t, exact given the path): " << avg
-        << "\n";
+  std::size_t exact_records = 0;
+  for (const auto& r : res.records) exact_records += r.exact;
+  if (exact_records == res.records.size()) {
+    for (const auto& r : res.records) avg += r.grad_norm2_avg / static_cast<double>(res.records.size());
+    if (!res.records.empty())
+      out << "E||grad V(theta_out)||^2 for this run (theta_out uniform over i and t, exact given the path): " << avg
+          << "\n";
+  } else {
+    out << "exact records at " << exact_records << " of " << res.records.size() << " iterations (--exact-every "
+        << o.exact_every << "): E||grad V(theta_out)||^2 needs them all\n";
+  }
   if (res.status.diverged) out << "status: " << res.status.text() << "\n";
   if (theta_out.empty() && res.status.diverged)
     out << "theta_out: the paper's rule drew agent " << output_index.first << ", iteration " << output_index.second

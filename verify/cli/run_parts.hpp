@@ -31,6 +31,7 @@ struct RunOptions {
   /// Every method option of the registry (not the common ones), by name, default or given.
   core::MethodValues method;
   std::string csv, json_file, trace, trace_level = "summary";
+  int exact_every = 1;  ///< --exact-every K: exact record fields at t = 0, K, 2K, ..., T; 0: none (RunControl)
   /// The user's own models and graph (--mdp, --cassandra, --models, --collaborative; --matrix,
   /// --edges), verify/user_inputs.hpp; when given they replace --env and --topology.
   verify::ModelSources sources;

@@ -11,8 +11,8 @@
 #include "text_util.hpp"
 
 namespace mdnpg::cli {
-namespace {
 using json = nlohmann::json;
+namespace {
 
 bool in(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
 

@@ -12,6 +12,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "mdnpg/tabular/detail/index.hpp"
 #include "mdnpg/core/preconditioner.hpp"
 #include "mdnpg/tabular/exact.hpp"
 
@@ -19,7 +20,7 @@ namespace mdnpg::python {
 namespace {
 
 using namespace mdnpg::tabular;
-std::size_t uz(long long x) { return static_cast<std::size_t>(x); }
+using tabular::detail::uz;
 
 template <class T>
 SoftmaxPolicy<T> policy_of(const TabularMdp& m, const NumArray& theta, const std::string& source,

@@ -9,6 +9,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "mdnpg/tabular/detail/index.hpp"
 #include "mdnpg/core/graph.hpp"
 #include "mdnpg/core/graph/weights.hpp"
 #include "mdnpg/tabular/random.hpp"
@@ -17,7 +18,7 @@ namespace mdnpg::python {
 namespace {
 
 using namespace mdnpg::graph;
-std::size_t uz(long long x) { return static_cast<std::size_t>(x); }
+using tabular::detail::uz;
 
 /// W as an Eigen matrix, refused (InvalidInput naming `source`) unless it is a square n x n
 /// (n >= 1) array of finite numbers: the checks of a W file (graph::validate_matrix).

@@ -18,6 +18,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "mdnpg/tabular/detail/index.hpp"
 #include "mdnpg/tabular/model_io.hpp"
 
 namespace mdnpg::python {
@@ -26,7 +27,7 @@ namespace {
 using tabular::MdpBuilder;
 using tabular::TabularMdp;
 using json = nlohmann::json;
-std::size_t uz(long long x) { return static_cast<std::size_t>(x); }
+using tabular::detail::uz;
 
 /// A NumArray seen as the nested JSON array it would be written as: below its last dimension an
 /// element is an array, at it a number.

@@ -20,15 +20,11 @@
 #include "mdnpg/tabular/text.hpp"
 
 namespace mdnpg::verify {
-namespace {
 using json = nlohmann::json;
+namespace {
 using Mat = std::vector<std::vector<double>>;  // n x d, row i = agent i
 constexpr double kU = 0x1.0p-53;               // unit roundoff
 
-std::string brief(const json& j) {
-  std::string s = j.dump();
-  return s.size() > 40 ? s.substr(0, 37) + "..." : s;
-}
 std::string ix(std::initializer_list<long long> i) { return format_index(i); }
 
 enum class Kind { Damped, Identity, SampledDamped };
@@ -56,29 +52,29 @@ class Reader {
 
   const json& key(const json& obj, const char* k, const std::string& where = "") const {
     if (!obj.is_object())
-      throw InvalidInput(src_, where.empty() ? "(top level)" : where, "", brief(obj), "a JSON object");
+      throw InvalidInput(src_, where.empty() ? "(top level)" : where, "", brief_json(obj), "a JSON object");
     auto it = obj.find(k);
     if (it == obj.end()) throw InvalidInput(src_, where.empty() ? k : where + "." + k, "", "missing", "required key");
     return *it;
   }
   double number(const json& j, const std::string& field, const std::string& index) const {
-    if (!j.is_number()) throw InvalidInput(src_, field, index, brief(j), "a number");
+    if (!j.is_number()) throw InvalidInput(src_, field, index, brief_json(j), "a number");
     const double x = j.get<double>();
     if (!std::isfinite(x)) throw InvalidInput(src_, field, index, format_value(x), "finite");
     return x;
   }
   long long integer(const json& j, const std::string& field, const std::string& index, long long lo,
                     long long hi) const {
-    if (!j.is_number_integer()) throw InvalidInput(src_, field, index, brief(j), "an integer");
+    if (!j.is_number_integer()) throw InvalidInput(src_, field, index, brief_json(j), "an integer");
     const long long v =
         j.is_number_unsigned() && j.get<unsigned long long>() > (1ULL << 62) ? hi + 1 : j.get<long long>();
     if (v < lo || v > hi)
-      throw InvalidInput(src_, field, index, brief(j), std::to_string(lo) + " <= value <= " + std::to_string(hi));
+      throw InvalidInput(src_, field, index, brief_json(j), std::to_string(lo) + " <= value <= " + std::to_string(hi));
     return v;
   }
   const json& array(const json& j, std::size_t n, const std::string& field, const std::string& index,
                     const std::string& what) const {
-    if (!j.is_array()) throw InvalidInput(src_, field, index, brief(j), "an array (" + what + ")");
+    if (!j.is_array()) throw InvalidInput(src_, field, index, brief_json(j), "an array (" + what + ")");
     if (j.size() != n)
       throw InvalidInput(src_, field, index, "an array of " + std::to_string(j.size()),
                          "length " + std::to_string(n) + " (" + what + ")");
@@ -104,13 +100,13 @@ class Reader {
     }
     Trace tr;
     const json& format = key(root, "format");
-    if (format != "mdnpg-audit-1") throw InvalidInput(src_, "format", "", brief(format), "\"mdnpg-audit-1\"");
+    if (format != "mdnpg-audit-1") throw InvalidInput(src_, "format", "", brief_json(format), "\"mdnpg-audit-1\"");
     const json& models = key(root, "models");
     if (!models.is_array() || models.empty() || models.size() > 4096)
-      throw InvalidInput(src_, "models", "", brief(models), "an array of 1 to 4096 model paths (one per agent)");
+      throw InvalidInput(src_, "models", "", brief_json(models), "an array of 1 to 4096 model paths (one per agent)");
     for (std::size_t i = 0; i < models.size(); ++i) {
       if (!models[i].is_string())
-        throw InvalidInput(src_, "models", ix({static_cast<long long>(i)}), brief(models[i]), "a path (string)");
+        throw InvalidInput(src_, "models", ix({static_cast<long long>(i)}), brief_json(models[i]), "a path (string)");
       const std::filesystem::path p(models[i].get<std::string>());
       tr.model_files.push_back((p.is_absolute() ? p : std::filesystem::path(dir_) / p).string());
       tr.models.push_back(tabular::read_mdp_json(tr.model_files.back()));
@@ -138,7 +134,7 @@ class Reader {
     } else if (kind == "sampled-damped") {
       tr.kind = Kind::SampledDamped;
     } else {
-      throw InvalidInput(src_, "preconditioner.kind", "", brief(kind), "one of damped, identity, sampled-damped");
+      throw InvalidInput(src_, "preconditioner.kind", "", brief_json(kind), "one of damped, identity, sampled-damped");
     }
     if (tr.kind != Kind::Identity) {
       tr.eps = number(key(pre, "damping", "preconditioner"), "preconditioner.damping", "");
@@ -146,7 +142,7 @@ class Reader {
     }
     const json& its = key(root, "iterations");
     if (!its.is_array() || its.empty())
-      throw InvalidInput(src_, "iterations", "", brief(its), "a non-empty array, one entry per t = 0, 1, ...");
+      throw InvalidInput(src_, "iterations", "", brief_json(its), "a non-empty array, one entry per t = 0, 1, ...");
     for (std::size_t k = 0; k < its.size(); ++k) {
       const std::string f = "iterations" + ix({static_cast<long long>(k)});
       const json& it = its[k];

@@ -5,8 +5,8 @@
 #include <stdexcept>
 
 namespace mdnpg::verify {
-namespace {
 using json = nlohmann::json;
+namespace {
 
 json numbers(const std::vector<double>& v) {
   json a = json::array();

@@ -12,18 +12,13 @@
 #include "mdnpg/verify/sha256.hpp"
 
 namespace mdnpg::verify {
-namespace {
 using json = nlohmann::json;
+namespace {
 
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
   for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
   return s;
-}
-
-std::string brief(const json& j) {
-  std::string s = j.dump();
-  return s.size() > 40 ? s.substr(0, 37) + "..." : s;
 }
 
 }  // namespace
@@ -37,11 +32,11 @@ std::vector<ModelListEntry> read_models_list(const std::string& path) {
     throw InvalidInput(path, std::string("not valid JSON (") + e.what() + ")");
   }
   if (!root.is_object() || !root.contains("models"))
-    throw InvalidInput(path, "models", "", root.is_object() ? "missing" : brief(root),
+    throw InvalidInput(path, "models", "", root.is_object() ? "missing" : brief_json(root),
                        "{\"models\": [path or {\"cassandra\": path, \"horizon\": H}, ...]}");
   const json& list = root["models"];
   if (!list.is_array() || list.empty())
-    throw InvalidInput(path, "models", "", brief(list), "a non-empty array, one entry per agent");
+    throw InvalidInput(path, "models", "", brief_json(list), "a non-empty array, one entry per agent");
   const auto dir = std::filesystem::path(path).parent_path();
   const auto resolve = [&](const std::string& p) {
     const std::filesystem::path fp(p);
@@ -57,7 +52,7 @@ std::vector<ModelListEntry> read_models_list(const std::string& path) {
     }
     if (!e.is_object() || !e.contains("cassandra") || !e["cassandra"].is_string() || !e.contains("horizon") ||
         !e["horizon"].is_number_integer() || e.size() != 2)
-      throw InvalidInput(path, "models", ix, brief(e),
+      throw InvalidInput(path, "models", ix, brief_json(e),
                          "a path to a JSON model or {\"cassandra\": path, \"horizon\": H} (nothing else)");
     const auto H = e["horizon"].get<long long>();
     if (H < 1 || H > 100'000'000)

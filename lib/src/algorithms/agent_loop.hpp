@@ -1,13 +1,38 @@
-// Private helpers of the decentralized loops (mdnpg.cpp, value_propagation.cpp): agent-stacked
-// columns as vectors, and the per-agent parallel loop.
+// Private helpers of the algorithms (mdnpg.cpp, baselines.cpp, value_propagation.cpp): agent-stacked
+// columns as vectors, the score accumulation, and the per-agent parallel loop. One definition each:
+// the release and sanitizer builds compile a library's sources together (CMAKE_UNITY_BUILD).
 #pragma once
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cstddef>
+#include <limits>
 #include <thread>
 #include <vector>
 
+#include "mdnpg/tabular/policy.hpp"
+
 namespace mdnpg::core::detail {
+
+/// The NaN of a record field that does not apply to an algorithm (JSON null).
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// A non-negative index or size as std::size_t.
+inline std::size_t uz(long long i) { return static_cast<std::size_t>(i); }
+
+inline Eigen::VectorXd as_vec(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+/// out[I(s)] += scale * psi(s, a), the score of the softmax policy on the support I(s) of state s;
+/// `buf` is scratch space.
+inline void add_score(const tabular::SoftmaxPolicy<double>& p, const double* pi_row, int s, int a, double scale,
+                      std::vector<double>& out, std::vector<double>& buf) {
+  const auto sup = p.parametrization().support(s);
+  buf.resize(sup.size());
+  p.local_score(s, a, pi_row, buf.data());
+  for (std::size_t j = 0; j < sup.size(); ++j) out[uz(sup[j])] += scale * buf[j];
+}
 
 /// Column i of an agent-stacked d x n matrix (agent i's vector).
 inline std::vector<double> col(const Eigen::MatrixXd& X, int i) {

@@ -8,6 +8,7 @@
 #include <limits>
 #include <string>
 
+#include "agent_loop.hpp"
 #include "mdnpg/core/methods.hpp"
 #include "mdnpg/core/run_status.hpp"
 #include "mdnpg/tabular/error.hpp"
@@ -41,32 +42,31 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using tabular::SoftmaxPolicy;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::vector<double> col(const MatrixXd& X, int i) {
-  return std::vector<double>(X.col(i).data(), X.col(i).data() + X.rows());
-}
-void set_col(MatrixXd& X, int i, const std::vector<double>& v) {
-  X.col(i) = Eigen::Map<const VectorXd>(v.data(), X.rows());
-}
-VectorXd as_vec(const std::vector<double>& v) {
-  return Eigen::Map<const VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-}
+using detail::add_score;
+using detail::as_vec;
+using detail::col;
+using detail::kNaN;
+using detail::set_col;
 
 /// The fields every algorithm fills the same way; tracker/omega fields NaN, estimator fields NaN
-/// (the caller overwrites those that apply).
+/// (the caller overwrites those that apply); the exact fields only when `exact`
+/// (RunControl::exact_every), NaN otherwise.
 IterationRecord common_record(const AgentModels& m, int t, const MatrixXd& Theta, const MatrixXd& Theta_next,
-                              const MatrixXd& D, double eta) {
+                              const MatrixXd& D, double eta, bool exact) {
   IterationRecord r;
   r.t = t;
+  r.exact = exact;
   const VectorXd bar = Theta.rowwise().mean();
-  const auto at_mean = global_objective(m, bar);
-  r.value_at_mean = at_mean.value;
-  r.grad_norm2_at_mean = at_mean.gradient.squaredNorm();
-  r.grad_norm2_avg = 0;
-  for (Eigen::Index i = 0; i < Theta.cols(); ++i)
-    r.grad_norm2_avg +=
-        global_objective(m, VectorXd(Theta.col(i))).gradient.squaredNorm() / static_cast<double>(Theta.cols());
+  r.value_at_mean = r.grad_norm2_at_mean = r.grad_norm2_avg = kNaN;
+  if (exact) {
+    const auto at_mean = global_objective(m, bar);
+    r.value_at_mean = at_mean.value;
+    r.grad_norm2_at_mean = at_mean.gradient.squaredNorm();
+    r.grad_norm2_avg = 0;
+    for (Eigen::Index i = 0; i < Theta.cols(); ++i)
+      r.grad_norm2_avg +=
+          global_objective(m, VectorXd(Theta.col(i))).gradient.squaredNorm() / static_cast<double>(Theta.cols());
+  }
   r.consensus_error = consensus_error(Theta);
   r.tracking_error = kNaN;
   r.direction_norm2 = D.squaredNorm();
@@ -79,15 +79,6 @@ IterationRecord common_record(const AgentModels& m, int t, const MatrixXd& Theta
       (Theta_next.rowwise().mean() - bar - eta * D.rowwise().mean()).cwiseAbs().maxCoeff();
   r.omega_mean = kNaN;
   return r;
-}
-
-/// out += scale * psi(s, a) (the score on I(s)).
-void add_score(const SoftmaxPolicy<double>& p, const double* pi_row, int s, int a, double scale,
-               std::vector<double>& out, std::vector<double>& buf) {
-  const auto sup = p.parametrization().support(s);
-  buf.resize(sup.size());
-  p.local_score(s, a, pi_row, buf.data());
-  for (std::size_t j = 0; j < sup.size(); ++j) out[static_cast<std::size_t>(sup[j])] += scale * buf[j];
 }
 
 /// out += scale * grad Ent(s) = -scale Phi_s (pi_s o (log pi_s + Ent(s))).
@@ -242,16 +233,19 @@ RunResult detail::run_entropy_regularized_pg(const AgentModels& models, const Co
         for (std::size_t k = 0; k < g.size(); ++k) g[k] += gb[k] / o.batch_size;
       }
       set_col(G, i, g);
-      set_col(Gex, i, exact_entropy_regularized(mdp, p, o.entropy_weight).regularized_gradient);
+      if (ctl.exact_at(t, o.iterations))  // for the records only (RunControl::exact_every)
+        set_col(Gex, i, exact_entropy_regularized(mdp, p, o.entropy_weight).regularized_gradient);
     }
     MatrixXd Theta_next = Theta;
     comm.mix(Theta_next);
     Theta_next += o.step_size * G;
     res.status = first_non_finite(t, {{"g^t (gradient estimate)", &G}, {"theta^{t+1}", &Theta_next}});
     if (res.status.diverged) break;  // theta_final below is theta^t, the last finite iterate
-    auto r = common_record(models, t, Theta, Theta_next, G, o.step_size);
-    r.estimator_error = (G - Gex).squaredNorm();
-    r.mean_estimator_error = (G - Gex).rowwise().mean().squaredNorm();
+    auto r = common_record(models, t, Theta, Theta_next, G, o.step_size, ctl.exact_at(t, o.iterations));
+    if (r.exact) {
+      r.estimator_error = (G - Gex).squaredNorm();
+      r.mean_estimator_error = (G - Gex).rowwise().mean().squaredNorm();
+    }
     if (!report(res, ctl, r, Theta, o.iterations)) break;
     Theta = Theta_next;
   }
@@ -314,9 +308,11 @@ RunResult detail::run_centralized_exact(const AgentModels& models, const std::ve
     const MatrixXd Theta_next = Theta + o.step_size * D;
     res.status = first_non_finite(t, {{"d^t (direction)", &D}, {"theta^{t+1}", &Theta_next}});
     if (res.status.diverged) break;  // theta_final below is theta^t, the last finite iterate
-    auto r = common_record(models, t, Theta, Theta_next, D, o.step_size);
-    r.estimator_error = 0;  // the direction uses grad V exactly
-    r.mean_estimator_error = 0;
+    auto r = common_record(models, t, Theta, Theta_next, D, o.step_size, ctl.exact_at(t, o.iterations));
+    if (r.exact) {
+      r.estimator_error = 0;  // the direction uses grad V exactly
+      r.mean_estimator_error = 0;
+    }
     if (!report(res, ctl, r, Theta, o.iterations)) break;
     Theta = Theta_next;
   }
@@ -402,9 +398,11 @@ RunResult detail::run_srvr_npg(const AgentModels& models, const std::vector<doub
                                       {"d^t (direction)", &D},
                                       {"theta^{t+1}", &Theta_next}});
     if (res.status.diverged) break;  // theta_final below is theta^t, the last finite iterate
-    auto r = common_record(models, t, Theta, Theta_next, D, o.step_size);
-    r.estimator_error = (as_vec(v) - as_vec(an.gradient)).squaredNorm();
-    r.mean_estimator_error = r.estimator_error;
+    auto r = common_record(models, t, Theta, Theta_next, D, o.step_size, ctl.exact_at(t, o.iterations));
+    if (r.exact) {
+      r.estimator_error = (as_vec(v) - as_vec(an.gradient)).squaredNorm();
+      r.mean_estimator_error = r.estimator_error;
+    }
     r.omega_mean = omega;
     if (!report(res, ctl, r, Theta, o.iterations)) break;
     p_prev = p;
@@ -503,7 +501,9 @@ RunResult detail::run_ppo_clip(const AgentModels& models, const std::vector<doub
     const MatrixXd D = (Theta_next - Theta) / o.step_size;
     res.status = first_non_finite(t, {{"theta^{t+1}", &Theta_next}});
     if (res.status.diverged) break;  // theta_final below is theta^t, the last finite iterate
-    if (!report(res, ctl, common_record(models, t, Theta, Theta_next, D, o.step_size), Theta, o.iterations)) break;
+    if (!report(res, ctl, common_record(models, t, Theta, Theta_next, D, o.step_size, ctl.exact_at(t, o.iterations)),
+                Theta, o.iterations))
+      break;
     Theta = Theta_next;
   }
   res.theta_final = Theta;

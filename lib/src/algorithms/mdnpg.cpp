@@ -18,6 +18,7 @@ using Eigen::VectorXd;
 using tabular::SoftmaxPolicy;
 
 using detail::col;
+using detail::kNaN;
 using detail::parallel_for;
 using detail::set_col;
 
@@ -103,14 +104,21 @@ class Runner {
     MatrixXd Theta(d_, n_), V(d_, n_), Y(d_, n_), D(d_, n_), G(d_, n_);  // G: exact grad V_i(theta_i^t)
     for (int i = 0; i < n_; ++i) Theta.col(i) = Eigen::Map<const VectorXd>(theta0.data(), d_);
     std::vector<tabular::ExactAnalysis<double>> an(static_cast<std::size_t>(n_));
-    const auto analyse_all = [&](const MatrixXd& Th) {
+    // The exact analysis of each agent's own model at its copy: needed by the algorithm itself for
+    // the exact-gradient sources and the exact Fisher; otherwise only by the records (G, for the
+    // estimator errors), so it is skipped at the t whose exact fields are not recorded.
+    const bool algorithm_needs_analysis =
+        o_.gradient != GradientSource::Reinforce ||
+        (o_.preconditioner.kind != PreconditionerKind::Identity && !o_.sampled_fisher);
+    const auto analyse_all = [&](const MatrixXd& Th, int t) {
+      if (!algorithm_needs_analysis && !ctl.exact_at(t, o_.iterations) && !ctl.exact_detail) return;
       parallel_for(n_, o_.threads, [&](int i) {
         an[static_cast<std::size_t>(i)] = own(Th, i);
         set_col(G, i, an[static_cast<std::size_t>(i)].gradient);
       });
     };
     // Initialisation (t = 0): v^0, y^1 = W v^0, d^0 = H^0 y^1, theta^1 = W (theta^0 + eta d^0).
-    analyse_all(Theta);
+    analyse_all(Theta, 0);
     parallel_for(n_, o_.threads, [&](int i) { set_col(V, i, initial_estimate(Theta, i, col(G, i))); });
     Y = V;
     comm_.mix(Y);
@@ -131,7 +139,7 @@ class Runner {
         res.theta_final = Theta;  // theta^t, the last finite iterate
         break;
       }
-      auto rec = record(t, Theta, Theta_next, V, Y, D, G, omegas);
+      auto rec = record(t, Theta, Theta_next, V, Y, D, G, omegas, ctl.exact_at(t, o_.iterations));
       res.status = record_status(rec);
       if (res.status.diverged) {
         res.theta_final = Theta;
@@ -154,7 +162,7 @@ class Runner {
       // Step t -> t+1: new trajectories at theta^{t+1}, v^{t+1}, y^{t+2}.
       const MatrixXd Theta_prev = Theta;
       Theta = Theta_next;
-      analyse_all(Theta);
+      analyse_all(Theta, t + 1);
       MatrixXd V_next(d_, n_);
       parallel_for(n_, o_.threads, [&](int i) {
         set_col(V_next, i,
@@ -230,23 +238,29 @@ class Runner {
   }
 
   IterationRecord record(int t, const MatrixXd& Theta, const MatrixXd& Theta_next, const MatrixXd& V, const MatrixXd& Y,
-                         const MatrixXd& D, const MatrixXd& G, const std::vector<double>& omegas) const {
+                         const MatrixXd& D, const MatrixXd& G, const std::vector<double>& omegas, bool exact) const {
     IterationRecord r;
     r.t = t;
+    r.exact = exact;
     const VectorXd theta_bar = Theta.rowwise().mean();
-    const auto at_mean = global(theta_bar);
-    r.value_at_mean = at_mean.value;
-    r.grad_norm2_at_mean = at_mean.gradient.squaredNorm();
-    std::vector<double> gn(static_cast<std::size_t>(n_));
-    parallel_for(n_, o_.threads,
-                 [&](int i) { gn[static_cast<std::size_t>(i)] = global(Theta.col(i)).gradient.squaredNorm(); });
-    for (double x : gn) r.grad_norm2_avg += x / n_;  // summed in agent order: thread-count independent
+    if (exact) {
+      const auto at_mean = global(theta_bar);
+      r.value_at_mean = at_mean.value;
+      r.grad_norm2_at_mean = at_mean.gradient.squaredNorm();
+      std::vector<double> gn(static_cast<std::size_t>(n_));
+      parallel_for(n_, o_.threads,
+                   [&](int i) { gn[static_cast<std::size_t>(i)] = global(Theta.col(i)).gradient.squaredNorm(); });
+      for (double x : gn) r.grad_norm2_avg += x / n_;  // summed in agent order: thread-count independent
+      r.estimator_error = (V - G).squaredNorm();
+      r.mean_estimator_error = (V - G).rowwise().mean().squaredNorm();
+    } else {
+      r.value_at_mean = r.grad_norm2_at_mean = r.grad_norm2_avg = kNaN;
+      r.estimator_error = r.mean_estimator_error = kNaN;
+    }
     r.consensus_error = consensus_error(Theta);
     r.tracking_error = consensus_error(Y);
     r.direction_norm2 = D.squaredNorm();
     r.mean_direction_norm2 = D.rowwise().mean().squaredNorm();
-    r.estimator_error = (V - G).squaredNorm();
-    r.mean_estimator_error = (V - G).rowwise().mean().squaredNorm();
     r.step_norm2 = (Theta_next - Theta).squaredNorm();
     r.tracker_identity_residual = (Y.rowwise().mean() - V.rowwise().mean()).cwiseAbs().maxCoeff();
     r.mean_update_identity_residual =

@@ -68,10 +68,12 @@ RunStatus first_non_finite(int t, std::initializer_list<NamedQuantity> quantitie
 }
 
 RunStatus record_status(const IterationRecord& r) {
-  for (const auto& [name, x] : {std::pair{"record V(thetabar^t)", r.value_at_mean},
-                                {"record (1/n) sum_i ||grad V(theta_i^t)||^2", r.grad_norm2_avg},
-                                {"record ||grad V(thetabar^t)||^2", r.grad_norm2_at_mean},
-                                {"record ||theta^t - 1 thetabar^t||^2", r.consensus_error},
+  if (r.exact)
+    for (const auto& [name, x] : {std::pair{"record V(thetabar^t)", r.value_at_mean},
+                                  {"record (1/n) sum_i ||grad V(theta_i^t)||^2", r.grad_norm2_avg},
+                                  {"record ||grad V(thetabar^t)||^2", r.grad_norm2_at_mean}})
+      if (!std::isfinite(x)) return RunStatus{true, r.t, -1, -1, name, x};
+  for (const auto& [name, x] : {std::pair{"record ||theta^t - 1 thetabar^t||^2", r.consensus_error},
                                 {"record ||d^t||^2", r.direction_norm2},
                                 {"record ||dbar^t||^2", r.mean_direction_norm2},
                                 {"record ||theta^{t+1} - theta^t||^2", r.step_norm2}})

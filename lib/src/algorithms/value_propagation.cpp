@@ -23,13 +23,14 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 using tabular::SoftmaxPolicy;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const std::string kSource = "value_propagation";
 
-std::size_t uz(long long i) { return static_cast<std::size_t>(i); }
+using detail::add_score;
 using detail::col;
+using detail::kNaN;
 using detail::parallel_for;
 using detail::set_col;
+using detail::uz;
 std::vector<double> as_std(const VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 void check_positive(const std::string& field, double x) {
@@ -59,15 +60,6 @@ void check_models(const AgentModels& models, const std::vector<double>& theta0, 
   }
 }
 
-/// out[I(s)] += scale * psi(s, a).
-void add_score(const SoftmaxPolicy<double>& p, const double* pi_row, int s, int a, double scale,
-               std::vector<double>& out, std::vector<double>& buf) {
-  const auto sup = p.parametrization().support(s);
-  buf.resize(sup.size());
-  p.local_score(s, a, pi_row, buf.data());
-  for (std::size_t j = 0; j < sup.size(); ++j) out[uz(sup[j])] += scale * buf[j];
-}
-
 /// V(x) and grad V(x) of the global V = (1/n) sum_i V_H,i (eq. `eq: marl1`).
 std::pair<double, VectorXd> global(const AgentModels& m, const VectorXd& x) {
   const SoftmaxPolicy<double> p(m.parametrization, as_std(x));
@@ -83,16 +75,20 @@ std::pair<double, VectorXd> global(const AgentModels& m, const VectorXd& x) {
 }
 
 IterationRecord make_record(const AgentModels& m, int t, const MatrixXd& Theta, const MatrixXd& Theta_next,
-                            const MatrixXd& D, double alpha) {
+                            const MatrixXd& D, double alpha, bool exact) {
   IterationRecord r;
   r.t = t;
+  r.exact = exact;
   const VectorXd bar = Theta.rowwise().mean();
-  const auto [Vbar, gbar] = global(m, bar);
-  r.value_at_mean = Vbar;
-  r.grad_norm2_at_mean = gbar.squaredNorm();
-  r.grad_norm2_avg = 0;
-  for (Eigen::Index i = 0; i < Theta.cols(); ++i)
-    r.grad_norm2_avg += global(m, Theta.col(i)).second.squaredNorm() / static_cast<double>(Theta.cols());
+  r.value_at_mean = r.grad_norm2_at_mean = r.grad_norm2_avg = kNaN;
+  if (exact) {  // RunControl::exact_every
+    const auto [Vbar, gbar] = global(m, bar);
+    r.value_at_mean = Vbar;
+    r.grad_norm2_at_mean = gbar.squaredNorm();
+    r.grad_norm2_avg = 0;
+    for (Eigen::Index i = 0; i < Theta.cols(); ++i)
+      r.grad_norm2_avg += global(m, Theta.col(i)).second.squaredNorm() / static_cast<double>(Theta.cols());
+  }
   r.consensus_error = consensus_error(Theta);
   r.tracking_error = kNaN;
   r.direction_norm2 = D.squaredNorm();
@@ -191,7 +187,7 @@ ValuePropagationRun run_loop(const AgentModels& models, const Communicator& comm
                                       {"d^t (direction)", &D},
                                       {"theta^{t+1}", &Theta_next}});
     if (res.status.diverged) break;  // theta_final below is theta^t, the last finite iterate
-    auto rec = make_record(models, t, Theta, Theta_next, D, o.policy_step_size);
+    auto rec = make_record(models, t, Theta, Theta_next, D, o.policy_step_size, ctl.exact_at(t, o.iterations));
     res.status = record_status(rec);
     if (res.status.diverged) break;
     res.records.push_back(std::move(rec));

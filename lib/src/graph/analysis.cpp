@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "mdnpg/core/graph/tolerance.hpp"
+#include "pairwise_sum.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/text.hpp"
 #include "mdnpg/tabular/random.hpp"
@@ -13,15 +14,7 @@
 namespace mdnpg::graph {
 namespace {
 
-double pairwise_sum(const double* x, Eigen::Index n) {
-  if (n <= 64) {
-    double s = 0.0;
-    for (Eigen::Index i = 0; i < n; ++i) s += x[i];
-    return s;
-  }
-  const Eigen::Index h = n / 2;
-  return pairwise_sum(x, h) + pairwise_sum(x + h, n - h);
-}
+using detail::pairwise_sum;
 
 std::string num(double x) { return format_general(x, 6); }
 

@@ -12,6 +12,8 @@
 #include <tuple>
 
 #include "mdnpg/core/graph/analysis.hpp"
+#include "pairwise_sum.hpp"
+#include "spectral_internal.hpp"
 #include "mdnpg/core/graph/tolerance.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/random.hpp"
@@ -23,16 +25,7 @@ using Eigen::Index;
 using Vec = Eigen::VectorXd;
 using Cplx = std::complex<double>;
 
-/// Pairwise sum (error <= (log2 n + 1) u sum|x|, see tol::consensus_residual_error).
-double pairwise_sum(const double* x, Index n) {
-  if (n <= 64) {
-    double s = 0.0;
-    for (Index i = 0; i < n; ++i) s += x[i];
-    return s;
-  }
-  const Index h = n / 2;
-  return pairwise_sum(x, h) + pairwise_sum(x + h, n - h);
-}
+using detail::pairwise_sum;
 
 /// B = W - J/n applied matrix-free: B x = W x - mean(x) 1 (and B^T y = W^T y - mean(y) 1).
 class CentredOp {
@@ -250,6 +243,10 @@ Estimate arnoldi(const Op& op_in, int nev, int which, const SpectralOptions& o, 
   return e;
 }
 
+}  // namespace
+
+namespace detail {
+
 /// The certified upper bound of the header: rho <= sqrt(||W||_1 ||W||_inf) + (||e_c|| + 2||e_r||)/sqrt(n),
 /// also rho <= sqrt(||B||_1 ||B||_inf) with the row/column abs sums of B = W - J/n in O(nnz).
 double rho_upper_bound(const SparseMatrix& W) {
@@ -294,6 +291,12 @@ bool exactly_symmetric(const SparseMatrix& W) {
   }
   return true;
 }
+
+}  // namespace detail
+
+namespace {
+using detail::exactly_symmetric;
+using detail::rho_upper_bound;
 
 void sort_by_modulus(std::vector<Cplx>& v) {
   std::stable_sort(v.begin(), v.end(), [](const Cplx& a, const Cplx& b) {
@@ -485,7 +488,8 @@ Engine parse_engine(const std::string& name, const std::string& source) {
   if (name == "dense") return Engine::Dense;
   if (name == "sparse") return Engine::Sparse;
   if (name == "auto") return Engine::Auto;
-  throw InvalidInput(source, "engine", "", name, "one of dense, sparse, auto");
+  if (name == "circulant") return Engine::Circulant;
+  throw InvalidInput(source, "engine", "", name, "one of dense, sparse, circulant, auto");
 }
 
 std::string engine_name(Engine e) {
@@ -493,6 +497,7 @@ std::string engine_name(Engine e) {
     case Engine::Dense: return "dense";
     case Engine::Sparse: return "sparse";
     case Engine::Auto: return "auto";
+    case Engine::Circulant: return "circulant";
   }
   return "?";
 }
@@ -514,10 +519,18 @@ SpectralReport spectral_analysis(const SparseMatrix& W, const SpectralOptions& o
                        "a square n x n matrix with n >= 1");
   const Index n = W.rows();
   Engine e = o.engine;
-  if (e == Engine::Auto) e = n <= o.dense_limit ? Engine::Dense : Engine::Sparse;
+  std::optional<CirculantSymbol> circulant;
+  if (e == Engine::Circulant || (e == Engine::Auto && n > o.dense_limit)) circulant = circulant_symbol(W);
+  if (e == Engine::Circulant && !circulant)
+    throw InvalidInput("W", "structure", "", "not circulant",
+                       "W_ij = c((j1 - i1) mod m1, (j2 - i2) mod m2) for all i, j, on one level or two "
+                       "(analysis.hpp, CirculantSymbol), for the circulant engine");
+  if (e == Engine::Auto) e = n <= o.dense_limit ? Engine::Dense : circulant ? Engine::Circulant : Engine::Sparse;
   const bool sym = exactly_symmetric(W);
   SpectralReport r;
-  if (e == Engine::Sparse && n >= 3) {
+  if (e == Engine::Circulant) {
+    r = detail::circulant_engine(W, *circulant, o, sym);
+  } else if (e == Engine::Sparse && n >= 3) {
     r = sparse_engine(W, o, sym);
   } else {
     r = dense_engine(W, o, sym);

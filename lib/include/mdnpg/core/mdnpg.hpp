@@ -79,6 +79,10 @@ struct IterationRecord {
   double tracker_identity_residual = 0;  ///< max |ybar^{t+1} - vbar^t|  (needs 1^T W = 1^T)
   double mean_update_identity_residual = 0;  ///< max |thetabar^{t+1} - thetabar^t - eta dbar^t|
   double omega_mean = 1;                     ///< mean over agents of omega_i^t (1 at t = 0)
+  /// The exact fields (value_at_mean, grad_norm2_avg, grad_norm2_at_mean, estimator_error,
+  /// mean_estimator_error) were computed at this t (RunControl::exact_every); when false they are
+  /// NaN, written as JSON null. Not itself written: the nulls say it.
+  bool exact = true;
 };
 
 /// The full state of iteration t (the index convention of NOTATION.md): (theta^t, v^t, y^{t+1}, d^t), each d x n.
@@ -129,6 +133,14 @@ struct RunControl {
   /// Called after each iteration with its record and full state (traces are written from here,
   /// so an interrupted run has written every finished iteration).
   std::function<void(const IterationRecord&, const IterationState&)> on_iteration;
+  /// Exact records at a cadence: the exact fields of IterationRecord (V and grad V of the global
+  /// objective at the mean and at every copy: n + 1 evaluations of n models; the estimator errors)
+  /// are computed at t = 0, K, 2K, ... and at t = T, and are NaN (JSON null) at the other t;
+  /// K = 0: at no t. The exact analysis an algorithm needs itself (an exact gradient or Fisher) is
+  /// still done. The iterates, the random streams and every other field are the same for every
+  /// K (tested bit for bit); exact_detail needs K = 1.
+  int exact_every = 1;
+  bool exact_at(int t, int T) const { return exact_every > 0 && (t % exact_every == 0 || t == T); }
 };
 
 /// The paper's output rule: theta_out uniform over {theta_i^t : i < n, t = 0..T}. Returns (i, t)

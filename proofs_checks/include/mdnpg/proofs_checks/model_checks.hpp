@@ -28,6 +28,9 @@
 
 namespace mdnpg::proofs_checks {
 
+/// The block-diagonal Fisher matrix F as a dense dim x dim matrix (BlockFisher::to_dense is row-major).
+Eigen::MatrixXd dense_fisher(const tabular::BlockFisher<double>& F);
+
 /// One evaluation point: an agent's model and a parameter of the shared parametrisation.
 struct ModelPoint {
   tabular::TabularMdp mdp;

@@ -17,4 +17,8 @@ inline constexpr int kMaxJsonDepth = 64;
 /// syntax or an overflowing number pass through unchanged (each reader words those itself).
 nlohmann::json parse_json_limited(const std::string& text, const std::string& source);
 
+/// A JSON value as an error message quotes it: its compact dump, cut to 40 characters ("..." at
+/// the end when cut).
+std::string brief_json(const nlohmann::json& j);
+
 }  // namespace mdnpg

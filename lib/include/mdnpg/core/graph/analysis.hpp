@@ -77,8 +77,11 @@ StructureReport check_structure(const SparseMatrix& W, const Graph* graph = null
 // ------------------------------------------------------------------------------------------
 // Spectrum.
 
-enum class Engine { Dense, Sparse, Auto };
-/// "dense", "sparse", "auto"; throws InvalidInput(source, "engine", ...).
+/// Dense: Eigen on the n x n matrix. Sparse: matrix-free Lanczos/Arnoldi (Spectra). Circulant: the
+/// closed-form spectrum of a circulant W (CirculantSymbol below). Auto: dense for n <= dense_limit,
+/// else circulant when W is circulant, else sparse.
+enum class Engine { Dense, Sparse, Auto, Circulant };
+/// "dense", "sparse", "auto", "circulant"; throws InvalidInput(source, "engine", ...).
 Engine parse_engine(const std::string& name, const std::string& source = "--engine");
 std::string engine_name(Engine e);
 
@@ -143,6 +146,29 @@ struct SpectralReport {
 
 /// rho and (with compute_extras) the spectral radius and SLEM. Precondition: W square, finite.
 SpectralReport spectral_analysis(const SparseMatrix& W, const SpectralOptions& options = {});
+
+/// Circulant structure on one or two levels. With the index read as i = i1 m2 + i2 (0 <= i1 < m1,
+/// 0 <= i2 < m2; one level: m1 = 1, m2 = n), W is circulant when
+///   W_ij = c((j1 - i1) mod m1, (j2 - i2) mod m2)   for all i, j,
+/// bitwise (stored zeros ignored): the ring and, row-major, the torus with uniform, max-degree or
+/// Metropolis weights. Such a W is normal (it commutes with its transpose), with eigenvectors
+/// e_k(j) = exp(2 pi i (k1 j1 / m1 + k2 j2 / m2)) and eigenvalues
+///   lambda_k = sum_d c(d) exp(2 pi i (k1 d1 / m1 + k2 d2 / m2)),   k = (k1, k2);
+/// J/n is circulant too (symbol 1/n) and maps e_k to 0 for k != 0, so B = W - J/n has the
+/// eigenvalues lambda_k (k != 0) and lambda_0 - 1 on e_0 = 1, and, B being normal,
+///   rho = ||B||_2 = max(|lambda_0 - 1|, max_{k != 0} |lambda_k|)        (eq. `def rho`).
+struct CirculantSymbol {
+  Eigen::Index m1 = 1, m2 = 0;  ///< the levels, m1 m2 = n
+  struct Term {
+    Eigen::Index d1 = 0, d2 = 0;  ///< the offset (j1 - i1 mod m1, j2 - i2 mod m2)
+    double c = 0;                 ///< its weight
+  };
+  std::vector<Term> terms;  ///< the nonzero entries of row 0, by increasing column
+};
+/// The symbol of W when W is circulant: one level tried first, then two levels for each
+/// factorisation n = m1 m2 (2 <= m1 <= n/2, increasing m1); nullopt otherwise. O(nnz) per
+/// factorisation tried (a mismatch usually shows in the first rows).
+std::optional<CirculantSymbol> circulant_symbol(const SparseMatrix& W);
 
 // ------------------------------------------------------------------------------------------
 // Consensus contraction: x_0 uniform in [0,1)^n from `seed` (mean ~ 1/2, so the non-consensus

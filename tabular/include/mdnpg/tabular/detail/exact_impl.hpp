@@ -4,14 +4,13 @@
 #include <cmath>
 #include <string>
 
+#include "mdnpg/tabular/detail/index.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/exact.hpp"
 #include "mdnpg/tabular/memory.hpp"
 
 namespace mdnpg::tabular {
 namespace detail {
-
-inline std::size_t uz(long long x) { return static_cast<std::size_t>(x); }
 
 template <class T>
 std::vector<T> gamma_powers(double gamma, int H) {
