@@ -2,8 +2,10 @@
 // paper's multi-task GridWorld (5 agents on the ring W = (I + A)/3, B = 1, H = 100, the sampled
 // Fisher of its experiments), one thread, against baselines measured in the same run:
 //  * records off (RunControl::exact_every = 0) against the sampling floor: per agent-iteration,
-//    drawing one trajectory of H steps (sample_trajectory) and accumulating its scores
-//    (reinforce_gradient), at a fixed policy -- what any implementation of the estimator must do;
+//    the policy's table pi(.|s) (tabular::policy_table: every implementation needs pi at the
+//    current parameter to draw from it), one trajectory of H steps drawn from it
+//    (sample_trajectory) and its scores accumulated (reinforce_gradient, pi read from the table)
+//    -- what any implementation of a REINFORCE-type estimator must do;
 //  * exact records every iteration (exact_every = 1) against the floor of the dynamic programs
 //    they need: n + 1 global objectives of n models per iteration, i.e. n (n + 1) exact gradient
 //    DPs (tabular::analyze), per agent.
@@ -59,7 +61,6 @@ double mdnpg_ms(const core::AgentModels& m, const core::Communicator& comm, int 
 double sampling_floor_ms(const core::AgentModels& m, int n, int T, double* check) {
   const std::vector<double> theta0(static_cast<std::size_t>(m.parametrization->num_params()), 0.0);
   const tabular::SoftmaxPolicy<double> p(m.parametrization, theta0);
-  const auto table = tabular::policy_table(p);
   std::vector<Rng> rng;
   for (int i = 0; i < n; ++i) rng.emplace_back(derive_seed(7, static_cast<std::uint64_t>(i)));
   double acc = 0;
@@ -67,8 +68,9 @@ double sampling_floor_ms(const core::AgentModels& m, int n, int T, double* check
   for (int t = 0; t <= T; ++t)
     for (int i = 0; i < n; ++i) {
       const auto& mdp = m.mdps[static_cast<std::size_t>(i)];
+      const auto table = tabular::policy_table(p);
       const auto tau = core::sample_trajectory(mdp, table, rng[static_cast<std::size_t>(i)]);
-      acc += core::reinforce_gradient(tau, p, mdp.gamma(), 0.0)[0];
+      acc += core::reinforce_gradient(tau, p, core::evaluate_on(tau, p, table), mdp.gamma(), 0.0)[0];
     }
   const double s = seconds_since(t0);
   *check = acc;

@@ -28,6 +28,8 @@ class Runner {
       : m_(m), comm_(c), o_(o), n_(c.num_agents()), d_(m.parametrization->num_params()) {
     for (int i = 0; i < n_; ++i) rng_.emplace_back(derive_seed(o.seed, static_cast<std::uint64_t>(i)));
     last_tau_.resize(static_cast<std::size_t>(n_));
+    last_on_.resize(static_cast<std::size_t>(n_));
+    table_.resize(static_cast<std::size_t>(n_));
     initial_batch_.resize(static_cast<std::size_t>(n_));
   }
 
@@ -46,10 +48,13 @@ class Runner {
     if (o_.preconditioner.kind == PreconditionerKind::Identity) return y;
     if (o_.sampled_fisher) {
       auto& tau = last_tau_[static_cast<std::size_t>(i)];
-      if (o_.gradient != GradientSource::Reinforce || tau.actions.empty())  // no estimator trajectory: draw one
+      if (o_.gradient != GradientSource::Reinforce || tau.actions.empty()) {  // no estimator trajectory: draw one
         tau = sample_trajectory(m_.mdps[static_cast<std::size_t>(i)], tabular::policy_table(p),
                                 rng_[static_cast<std::size_t>(i)]);
-      return apply_preconditioner(sampled_fisher(tau, p), y, o_.preconditioner);
+        return apply_preconditioner(sampled_fisher(tau, p), y, o_.preconditioner);
+      }
+      // tau_i^t was drawn under theta_i^t = p, and its pi(.|s^h) are those the estimator used.
+      return apply_preconditioner(sampled_fisher(tau, p, last_on_[static_cast<std::size_t>(i)]), y, o_.preconditioner);
     }
     if (p.parametrization().kind() == tabular::PolicyKind::TabularSoftmax)
       return apply_preconditioner_tabular(tabular::policy_table(p), an.average_occupancy, y, o_.preconditioner);
@@ -62,13 +67,18 @@ class Runner {
   std::vector<double> initial_estimate(const MatrixXd& Theta, int i, const std::vector<double>& exact_grad) {
     if (o_.gradient != GradientSource::Reinforce) return noisy(exact_grad, i);
     const auto p = policy(Theta, i);
-    const auto tab = tabular::policy_table(p);
+    auto& tab = table_[static_cast<std::size_t>(i)];
+    tab = tabular::policy_table(p);
     std::vector<double> v(static_cast<std::size_t>(d_), 0.0);
     const auto& mdp = m_.mdps[static_cast<std::size_t>(i)];
     for (int b = 0; b < o_.batch_size; ++b) {
       auto tau = sample_trajectory(mdp, tab, rng_[static_cast<std::size_t>(i)]);
-      const auto g = reinforce_gradient(tau, p, mdp.gamma(), o_.baseline);
-      if (b == 0) last_tau_[static_cast<std::size_t>(i)] = tau;
+      auto on = evaluate_on(tau, p, tab);
+      const auto g = reinforce_gradient(tau, p, on, mdp.gamma(), o_.baseline);
+      if (b == 0) {
+        last_tau_[static_cast<std::size_t>(i)] = tau;
+        last_on_[static_cast<std::size_t>(i)] = std::move(on);
+      }
       initial_batch_[static_cast<std::size_t>(i)].push_back(std::move(tau));
       for (std::size_t k = 0; k < v.size(); ++k) v[k] += g[k] / o_.batch_size;
     }
@@ -90,8 +100,16 @@ class Runner {
     const auto p_new = policy(Theta, i), p_old = policy(Theta_prev, i);
     const auto& mdp = m_.mdps[static_cast<std::size_t>(i)];
     auto& tau = last_tau_[static_cast<std::size_t>(i)];
-    tau = sample_trajectory(mdp, tabular::policy_table(p_new), rng_[static_cast<std::size_t>(i)]);
-    return momentum_estimate(tau, v_prev, p_old, p_new, mdp.gamma(), o_.baseline, o_.momentum, o_.importance, &omega);
+    // table_[i] holds pi(theta_i^t) (drawn from at the previous step): it gives the old policy on
+    // the new trajectory, and the new table both the draw and the new policy on it.
+    auto& table = table_[static_cast<std::size_t>(i)];
+    const tabular::PolicyTable<double> old_table = std::move(table);
+    table = tabular::policy_table(p_new);
+    tau = sample_trajectory(mdp, table, rng_[static_cast<std::size_t>(i)]);
+    auto& on = last_on_[static_cast<std::size_t>(i)];
+    on = evaluate_on(tau, p_new, table);
+    return momentum_estimate(tau, v_prev, p_old, evaluate_on(tau, p_old, old_table), p_new, on, mdp.gamma(),
+                             o_.baseline, o_.momentum, o_.importance, &omega);
   }
 
   /// V(x) and grad V(x) of the global objective (eq. `eq: marl1`, agent_models.hpp).
@@ -277,7 +295,9 @@ class Runner {
   const MdnpgOptions& o_;
   int n_, d_;
   std::vector<Rng> rng_;
-  std::vector<Trajectory> last_tau_;  ///< tau_i^t, the trajectory behind v_i^t (for the sampled Fisher)
+  std::vector<Trajectory> last_tau_;         ///< tau_i^t, the trajectory behind v_i^t (for the sampled Fisher)
+  std::vector<PolicyOnTrajectory> last_on_;  ///< evaluate_on(tau_i^t, theta_i^t), shared with the sampled Fisher
+  std::vector<tabular::PolicyTable<double>> table_;     ///< pi(theta_i^t), the table tau_i^t was drawn from
   std::vector<std::vector<Trajectory>> initial_batch_;  ///< {tau_{i,b}^0}
 };
 }  // namespace

@@ -1,30 +1,76 @@
 #include "mdnpg/core/estimators.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace mdnpg::core {
 namespace {
 std::size_t uz(int x) { return static_cast<std::size_t>(x); }
 
-/// S(tau) = sum_h psi(s^h, a^h), accumulated on the local supports.
-std::vector<double> score_sum(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy) {
+/// S(tau) = sum_h psi(s^h, a^h), accumulated on the local supports, from the scores of `on`.
+std::vector<double> score_sum(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy,
+                              const PolicyOnTrajectory& on) {
   const auto& par = policy.parametrization();
-  std::vector<double> S(uz(policy.num_params()), 0.0), pi(uz(policy.num_actions())), loc;
+  std::vector<double> S(uz(policy.num_params()), 0.0);
   for (std::size_t h = 0; h < tau.actions.size(); ++h) {
-    const int s = tau.states[h];
-    policy.probabilities(s, pi.data());
-    const auto I = par.support(s);
-    loc.resize(I.size());
-    policy.local_score(s, tau.actions[h], pi.data(), loc.data());
+    const auto I = par.support(tau.states[h]);
+    const double* loc = on.scores.data() + on.score_begin[h];
     for (std::size_t i = 0; i < I.size(); ++i) S[uz(I[i])] += loc[i];
   }
   return S;
 }
+
+/// The scores psi(s^h, a^h) of `on` from its pi.
+void fill_scores(PolicyOnTrajectory& on, const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy) {
+  const auto& par = policy.parametrization();
+  on.score_begin.assign(tau.actions.size() + 1, 0);
+  for (std::size_t h = 0; h < tau.actions.size(); ++h)
+    on.score_begin[h + 1] = on.score_begin[h] + par.support(tau.states[h]).size();
+  on.scores.resize(on.score_begin.back());
+  for (std::size_t h = 0; h < tau.actions.size(); ++h)
+    policy.local_score(tau.states[h], tau.actions[h], on.pi.data() + h * uz(on.num_actions),
+                       on.scores.data() + on.score_begin[h]);
+}
 }  // namespace
+
+PolicyOnTrajectory evaluate_on(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy) {
+  PolicyOnTrajectory on;
+  on.num_actions = policy.num_actions();
+  const std::size_t A = uz(on.num_actions);
+  on.log_pi.resize(tau.actions.size() * A);
+  on.pi.resize(on.log_pi.size());
+  for (std::size_t h = 0; h < tau.actions.size(); ++h) {
+    // pi = exp(log pi) elementwise: what SoftmaxPolicy::probabilities computes.
+    policy.log_probabilities(tau.states[h], on.log_pi.data() + h * A);
+    for (std::size_t a = 0; a < A; ++a) on.pi[h * A + a] = std::exp(on.log_pi[h * A + a]);
+  }
+  fill_scores(on, tau, policy);
+  return on;
+}
+
+PolicyOnTrajectory evaluate_on(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy,
+                               const tabular::PolicyTable<double>& table) {
+  PolicyOnTrajectory on;
+  on.num_actions = table.num_actions;
+  const std::size_t A = uz(on.num_actions);
+  on.log_pi.resize(tau.actions.size() * A);
+  on.pi.resize(on.log_pi.size());
+  for (std::size_t h = 0; h < tau.actions.size(); ++h) {
+    std::copy_n(table.log_pi_row(tau.states[h]), A, on.log_pi.data() + h * A);
+    std::copy_n(table.pi_row(tau.states[h]), A, on.pi.data() + h * A);
+  }
+  fill_scores(on, tau, policy);
+  return on;
+}
 
 std::vector<double> reinforce_gradient(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy,
                                        double gamma, double baseline) {
-  auto g = score_sum(tau, policy);
+  return reinforce_gradient(tau, policy, evaluate_on(tau, policy), gamma, baseline);
+}
+
+std::vector<double> reinforce_gradient(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy,
+                                       const PolicyOnTrajectory& on, double gamma, double baseline) {
+  auto g = score_sum(tau, policy, on);
   const double w = tau.discounted_return(gamma) - baseline;
   for (auto& x : g) x *= w;
   return g;
@@ -32,12 +78,16 @@ std::vector<double> reinforce_gradient(const Trajectory& tau, const tabular::Sof
 
 double log_importance_weight(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& theta_old,
                              const tabular::SoftmaxPolicy<double>& theta_new) {
-  std::vector<double> lo(uz(theta_old.num_actions())), ln(lo.size());
+  return log_importance_weight(tau, evaluate_on(tau, theta_old), evaluate_on(tau, theta_new));
+}
+
+double log_importance_weight(const Trajectory& tau, const PolicyOnTrajectory& old_on,
+                             const PolicyOnTrajectory& new_on) {
+  const std::size_t A = uz(new_on.num_actions);
   double l = 0;
   for (std::size_t h = 0; h < tau.actions.size(); ++h) {
-    theta_old.log_probabilities(tau.states[h], lo.data());
-    theta_new.log_probabilities(tau.states[h], ln.data());
-    l += lo[uz(tau.actions[h])] - ln[uz(tau.actions[h])];
+    const std::size_t k = h * A + uz(tau.actions[h]);
+    l += old_on.log_pi[k] - new_on.log_pi[k];
   }
   return l;
 }
@@ -46,9 +96,18 @@ std::vector<double> momentum_estimate(const Trajectory& tau, const std::vector<d
                                       const tabular::SoftmaxPolicy<double>& theta_prev,
                                       const tabular::SoftmaxPolicy<double>& theta, double gamma, double baseline,
                                       double beta, const ImportanceWeightOptions& iw, double* omega_out) {
-  const auto g_new = reinforce_gradient(tau, theta, gamma, baseline);
-  const auto g_old = reinforce_gradient(tau, theta_prev, gamma, baseline);
-  double omega = std::exp(log_importance_weight(tau, theta_prev, theta));
+  return momentum_estimate(tau, v_prev, theta_prev, evaluate_on(tau, theta_prev), theta, evaluate_on(tau, theta), gamma,
+                           baseline, beta, iw, omega_out);
+}
+
+std::vector<double> momentum_estimate(const Trajectory& tau, const std::vector<double>& v_prev,
+                                      const tabular::SoftmaxPolicy<double>& theta_prev,
+                                      const PolicyOnTrajectory& prev_on, const tabular::SoftmaxPolicy<double>& theta,
+                                      const PolicyOnTrajectory& on, double gamma, double baseline, double beta,
+                                      const ImportanceWeightOptions& iw, double* omega_out) {
+  const auto g_new = reinforce_gradient(tau, theta, on, gamma, baseline);
+  const auto g_old = reinforce_gradient(tau, theta_prev, prev_on, gamma, baseline);
+  double omega = std::exp(log_importance_weight(tau, prev_on, on));
   if (iw.clip > 0) omega = std::min(omega, iw.clip);
   if (omega_out) *omega_out = omega;
   std::vector<double> v(g_new.size());
@@ -58,12 +117,16 @@ std::vector<double> momentum_estimate(const Trajectory& tau, const std::vector<d
 }
 
 tabular::BlockFisher<double> sampled_fisher(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy) {
+  return sampled_fisher(tau, policy, evaluate_on(tau, policy));
+}
+
+tabular::BlockFisher<double> sampled_fisher(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy,
+                                            const PolicyOnTrajectory& on) {
   const auto& par = policy.parametrization();
   tabular::BlockFisher<double> F;
   F.dim = policy.num_params();
   F.disjoint = par.disjoint_supports();
   std::vector<int> block_of(uz(policy.num_states()), -1);
-  std::vector<double> pi(uz(policy.num_actions())), loc;
   const double w = 1.0 / static_cast<double>(tau.actions.size());
   for (std::size_t h = 0; h < tau.actions.size(); ++h) {
     const int s = tau.states[h];
@@ -73,9 +136,7 @@ tabular::BlockFisher<double> sampled_fisher(const Trajectory& tau, const tabular
       F.blocks.push_back({s, std::vector<int>(I.begin(), I.end()), std::vector<double>(I.size() * I.size(), 0.0)});
     }
     auto& M = F.blocks[uz(block_of[uz(s)])].matrix;
-    policy.probabilities(s, pi.data());
-    loc.resize(I.size());
-    policy.local_score(s, tau.actions[h], pi.data(), loc.data());
+    const double* loc = on.scores.data() + on.score_begin[h];
     for (std::size_t i = 0; i < I.size(); ++i)
       for (std::size_t j = 0; j < I.size(); ++j) M[i * I.size() + j] += w * loc[i] * loc[j];
   }
