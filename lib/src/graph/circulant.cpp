@@ -20,7 +20,6 @@
 #include "mdnpg/core/graph/tolerance.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/text.hpp"
-#include "pairwise_sum.hpp"
 #include "spectral_internal.hpp"
 
 namespace mdnpg::graph {
@@ -121,13 +120,6 @@ Vec fourier_mode(const CirculantSymbol& c, Index k1, Index k2, const std::vector
   return u;
 }
 
-/// B x = W x - mean(x) 1.
-Vec centred(const SparseMatrix& A, const Vec& x) {
-  Vec y = A * x;
-  y.array() -= detail::pairwise_sum(x.data(), x.size()) / static_cast<double>(x.size());
-  return y;
-}
-
 }  // namespace
 
 std::optional<CirculantSymbol> circulant_symbol(const SparseMatrix& W) {
@@ -155,28 +147,14 @@ SpectralReport circulant_engine(const SparseMatrix& W, const CirculantSymbol& c,
   // Certificate: the Fourier mode of the attaining k, its residual for the operator it is an
   // eigenvector of (B for symmetric W, B^T B otherwise), and ||B u|| / ||u|| <= rho for any u.
   const Vec u = fourier_mode(c, s.k1, s.k2, t1, t2);
-  const Vec Bu = centred(W, u);
+  const Vec Bu = detail::centred_product(W, u);
   double residual = 0;
   if (symmetric) {
     residual = (Bu - s.rho_signed * u).norm() / u.norm();
   } else {
     const SparseMatrix Wt = W.transpose();
-    residual = (centred(Wt, Bu) - s.rho * s.rho * u).norm() / u.norm();
+    residual = (detail::centred_product(Wt, Bu) - s.rho * s.rho * u).norm() / u.norm();
   }
-  double w_inf = 0.0;
-  int max_row = 0;
-  for (Index i = 0; i < n; ++i) {
-    double a = 0.0;
-    int k = 0;
-    for (SparseMatrix::InnerIterator it(W, i); it; ++it, ++k) a += std::abs(it.value());
-    w_inf = std::max(w_inf, a);
-    max_row = std::max(max_row, k);
-  }
-  const double ratio = Bu.norm() / u.norm();
-  const double slack =
-      tol::consensus_residual_error(static_cast<std::size_t>(max_row), w_inf, static_cast<std::size_t>(n)) +
-      static_cast<double>(n) * tol::kUnitRoundoff * ratio;
-
   const std::string levels = c.m1 == 1 ? "one level, n = " + std::to_string(n)
                                        : "levels " + std::to_string(c.m1) + " x " + std::to_string(c.m2);
   r.rho.value = s.rho;
@@ -187,7 +165,7 @@ SpectralReport circulant_engine(const SparseMatrix& W, const CirculantSymbol& c,
   r.rho.matvecs = symmetric ? 1 : 2;
   r.rho.residual = residual;
   r.rho.error_bound = e;
-  r.rho_lower = std::max({0.0, ratio - slack, s.rho - e});
+  r.rho_lower = std::max(detail::certified_rho_lower(W, Bu.norm() / u.norm()), s.rho - e);
   r.rho_upper = std::max(r.rho_lower, std::min(rho_upper_bound(W), s.rho + e));
   if (!o.compute_extras) return r;
 

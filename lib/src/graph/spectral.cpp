@@ -292,6 +292,24 @@ bool exactly_symmetric(const SparseMatrix& W) {
   return true;
 }
 
+Eigen::VectorXd centred_product(const SparseMatrix& W, const Eigen::VectorXd& x) { return apply(CentredOp(W), x); }
+
+double certified_rho_lower(const SparseMatrix& W, double ratio) {
+  const Index n = W.rows();
+  double w_inf = 0.0;
+  int max_row = 0;
+  for (Index i = 0; i < n; ++i) {
+    double a = 0.0;
+    for (SparseMatrix::InnerIterator it(W, i); it; ++it) a += std::abs(it.value());
+    w_inf = std::max(w_inf, a);
+    max_row = std::max(max_row, static_cast<int>(W.outerIndexPtr()[i + 1] - W.outerIndexPtr()[i]));
+  }
+  const double slack =
+      tol::consensus_residual_error(static_cast<std::size_t>(max_row), w_inf, static_cast<std::size_t>(n)) +
+      static_cast<double>(n) * tol::kUnitRoundoff * ratio;
+  return std::max(0.0, ratio - slack);
+}
+
 }  // namespace detail
 
 namespace {
@@ -415,18 +433,7 @@ SpectralReport sparse_engine(const SparseMatrix& W, const SpectralOptions& o, bo
       // |rho^2 - t| <= res (if t approximates the top eigenvalue) => rho in [sqrt(t - res), sqrt(t + res)].
       r.rho.error_bound = std::max(std::sqrt(t + res) - std::sqrt(t), std::sqrt(t) - std::sqrt(std::max(t - res, 0.0)));
     }
-    // Certified lower bound: ||B u|| / ||u|| <= ||B||_2 for any u, minus the rounding of computing
-    // it (tol::consensus_residual_error for B u, plus n u for the two norms).
-    const CentredOp B(W);
-    const Vec Bu = apply(B, u);
-    int max_row = 0;
-    for (Index i = 0; i < n; ++i)
-      max_row = std::max(max_row, static_cast<int>(W.outerIndexPtr()[i + 1] - W.outerIndexPtr()[i]));
-    const double ratio = Bu.norm() / u.norm();
-    const double slack =
-        tol::consensus_residual_error(static_cast<std::size_t>(max_row), w_inf, static_cast<std::size_t>(n)) +
-        static_cast<double>(n) * tol::kUnitRoundoff * ratio;
-    r.rho_lower = std::max(0.0, ratio - slack);
+    r.rho_lower = detail::certified_rho_lower(W, detail::centred_product(W, u).norm() / u.norm());
     r.rho.matvecs += 1;
   }
   r.rho_upper = std::max(r.rho_upper, r.rho_lower);
