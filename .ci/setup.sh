@@ -7,7 +7,7 @@
 #                               Google Benchmark, pybind11 and the Python test tools, clang-14 and
 #                               libFuzzer for the sanitizer build and the fuzzers, Chromium)
 set -euo pipefail
-pkgs=(cmake g++ make python3 libeigen3-dev libboost-dev libspectra-dev nlohmann-json3-dev
+pkgs=(cmake ninja-build make g++ python3 libeigen3-dev libboost-dev libspectra-dev nlohmann-json3-dev
       libcli11-dev gnuplot-nox)
 case "${1:-}" in
   "") ;;
