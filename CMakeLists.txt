@@ -34,6 +34,9 @@ find_package(spectra 1.0 CONFIG REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 2.1 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+# Optional: MPI (Debian's libopenmpi-dev) for `mpirun -n K mdnpg run|rate|experiments`
+# (verify/cli/mpi_backend.cpp, lib/MPI.md); without it the program runs in one process.
+find_package(MPI COMPONENTS CXX QUIET)
 
 include(cmake/mdnpg_targets.cmake)
 

@@ -3,7 +3,7 @@
 # are already installed are not touched, and apt-get runs only when something is missing.
 #   bash .ci/setup.sh           what the program and its main job need (the Quick start's first
 #                               command: compiler, CMake, the header libraries, gnuplot)
-#   bash .ci/setup.sh --tests   also what the test suite and CI need (GoogleTest, RapidCheck,
+#   bash .ci/setup.sh --tests   also what the test suite and CI need (GoogleTest, RapidCheck, OpenMPI,
 #                               Google Benchmark, pybind11 and the Python test tools, clang-14 and
 #                               libFuzzer for the sanitizer build and the fuzzers, Chromium)
 set -euo pipefail
@@ -14,7 +14,7 @@ case "${1:-}" in
   --tests)
     pkgs+=(libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev
            pybind11-dev python3-dev python3-numpy python3-pytest python3-hypothesis
-           clang-14 libfuzzer-14-dev libclang-rt-14-dev chromium) ;;
+           clang-14 libfuzzer-14-dev libclang-rt-14-dev chromium libopenmpi-dev openmpi-bin) ;;
   *) echo "setup.sh: unknown option '$1' (none, or --tests)" >&2; exit 2 ;;
 esac
 missing=()

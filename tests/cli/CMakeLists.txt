@@ -24,3 +24,19 @@ foreach(t ${CLI_TESTS})
            COMMAND ${MDNPG_CLI_PYTHON} ${t} $<TARGET_FILE:mdnpg> ${PROJECT_SOURCE_DIR}/tests/data/reference)
   set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 600)
 endforeach()
+
+# The MPI backend (mpi_cli.py, lib/MPI.md): mpirun -n 2|3|4 against one process, when the build
+# has MPI. Under the sanitizers leak detection is off for this test alone: Open MPI keeps
+# allocations of MPI_Init past MPI_Finalize (its own, not ours), and every other test runs the
+# same code paths of ours (the in-process backend) with leak detection on.
+if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME cli.mpi_cli
+           COMMAND ${MDNPG_CLI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_cli.py $<TARGET_FILE:mdnpg> ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(cli.mpi_cli PROPERTIES LABELS "cli;mpi" TIMEOUT 900)
+  if(MDNPG_SANITIZE)
+    set_tests_properties(cli.mpi_cli PROPERTIES ENVIRONMENT
+                         "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  endif()
+else()
+  message(STATUS "MPI not found: the MPI test (tests/cli/mpi_cli.py) is not registered")
+endif()

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "command.hpp"
+#include "mpi_backend.hpp"
 #include "parse.hpp"
 #include "spec.hpp"
 #include "mdnpg/tabular/error.hpp"
@@ -17,6 +18,7 @@ Command make_experiments_command() {
   Command c;
   c.name = "experiments";
   c.summary = "reproduce the paper's experiments on exact models (figure/table files for mdnpg report)";
+  c.distributes = true;
   c.run = [](const std::vector<std::string>& given_args, std::ostream& out, std::ostream& err) -> int {
     const auto args = expand_spec("experiments", given_args);  // --spec FILE (spec.hpp)
     verify::ExperimentOptions o;
@@ -45,17 +47,19 @@ Command make_experiments_command() {
       throw InvalidInput("options", "--iterations", "", std::to_string(o.iterations), "iterations >= 1");
     if (dir.empty()) throw InvalidInput("options", "--out", "", "", "a folder path");
     o.only = printable(o.only);
-    verify::ExperimentRunner runner(o);  // validates the rest; nothing is written before this
+    const auto& procs = processes();
+    const bool root = procs.rank() == 0;        // the one process that writes
+    verify::ExperimentRunner runner(o, procs);  // validates the rest; nothing is written before this
     const std::filesystem::path folder = std::filesystem::path(dir) / "experiments";
     std::error_code ec;
-    std::filesystem::create_directories(folder, ec);
-    if (ec || !std::filesystem::is_directory(folder))
+    if (root) std::filesystem::create_directories(folder, ec);
+    if (root && (ec || !std::filesystem::is_directory(folder)))
       throw InvalidInput("options", "--out", "", printable(dir), "a folder that can be created and written");
     // The report shows the experiments in this order (the paper's), whichever of them ran.
     nlohmann::json index = {{"kind", "index"}, {"files", nlohmann::json::array()}};
     index["spec"] = make_spec("experiments", args);  // mdnpg experiments --spec DIR/experiments/index.json
     for (const auto& n : verify::experiment_names()) index["files"].push_back(n + ".json");
-    write_file_atomically((folder / "index.json").string(), index.dump(1) + "\n");
+    if (root) write_file_atomically((folder / "index.json").string(), index.dump(1) + "\n");
     const bool tty = ::isatty(2) != 0;
     std::vector<std::string> names = o.only.empty() ? verify::experiment_names() : std::vector<std::string>{o.only};
     for (const auto& name : names) {
@@ -66,7 +70,7 @@ Command make_experiments_command() {
         };
       const auto r = runner.run(name, progress);
       if (tty) err << "\n";
-      write_file_atomically((folder / (r.id + ".json")).string(), r.document.dump(1) + "\n");
+      if (root) write_file_atomically((folder / (r.id + ".json")).string(), r.document.dump(1) + "\n");
       out << r.summary << "\n" << std::flush;
     }
     return kExitOk;

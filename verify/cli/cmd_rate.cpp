@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "command.hpp"
+#include "mpi_backend.hpp"
 #include "parse.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/verify/files.hpp"
@@ -35,6 +36,7 @@ Command make_rate_command() {
   Command c;
   c.name = "rate";
   c.summary = "rate study: the Corollary's schedule, log-log slopes in nT, T and n vs the claimed -2/3";
+  c.distributes = true;
   c.run = [](const std::vector<std::string>& given_args, std::ostream& out, std::ostream& err) -> int {
     const auto args = expand_spec("rate", given_args);  // --spec FILE (spec.hpp)
     std::string out_dir, schedule = "practical";
@@ -122,7 +124,9 @@ Command make_rate_command() {
       progress = [&err](int done, int total, int from_disk) {
         err << "\rmdnpg rate: " << done << " / " << total << " cells (" << from_disk << " read back)" << std::flush;
       };
-    const auto res = verify::run_rate_study(o, out_dir, progress);
+    const auto& procs = processes();
+    const auto res = verify::run_rate_study(o, out_dir, progress, procs);
+    if (procs.rank() != 0) return kExitOk;  // rank 0 has every cell and writes
     if (tty) err << "\n";
     if (res.cells_recomputed_invalid > 0)
       err << "mdnpg rate: " << res.cells_recomputed_invalid

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "command.hpp"
+#include "mpi_backend.hpp"
 #include "mdnpg/core/trace.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "parse.hpp"
@@ -17,6 +18,9 @@
 namespace mdnpg::cli {
 using json = nlohmann::json;
 namespace {
+
+/// Trace levels that write per-agent data only the agent's own process has (trajectories, exact detail).
+bool level_name_needs_every_agent(const std::string& name) { return name == "exact" || name == "full"; }
 
 core::TraceLevel trace_level(const std::string& name) {
   return name == "exact"  ? core::TraceLevel::Exact
@@ -51,8 +55,17 @@ int run_command(const std::vector<std::string>& given_args, std::ostream& out, s
   // Centralized methods keep one iterate (n = 1 semantics): the rule draws over t only.
   const auto output_index =
       core::draw_output_index(entry.centralized ? 1 : n, method.common().iterations, o.common.seed);
-  const json cfg = run_config(o, g, models.mdps[0].horizon(), output_index);
-  const core::InProcessCommunicator comm(g.W);
+  const auto& procs = processes();
+  if (procs.size() > 1 && !entry.distributes())
+    throw InvalidInput("mpirun", "processes", "", std::to_string(procs.size()),
+                       "1 for " + o.algorithm + " (a centralized or single-agent method has no agents to spread)");
+  if (procs.size() > 1 && !o.trace.empty() && level_name_needs_every_agent(o.trace_level))
+    throw InvalidInput("options", "--trace-level", "", o.trace_level,
+                       "summary under mpirun (full and exact write every agent's trajectories and exact detail, "
+                       "which live in the process owning the agent)");
+  const json cfg = run_config(o, g, models.mdps[0].horizon(), output_index, procs.size());
+  const auto comm_ptr = make_communicator(g.W);
+  const core::Communicator& comm = *comm_ptr;
   core::RunControl ctl;
   if (o.exact_every < 0)
     throw InvalidInput("options", "--exact-every", "", std::to_string(o.exact_every),
@@ -76,8 +89,9 @@ int run_command(const std::vector<std::string>& given_args, std::ostream& out, s
     throw InvalidInput("options", "--exact-every", "", std::to_string(o.exact_every),
                        "1 with --trace-level exact (its exact detail is per iteration)");
   std::vector<double> theta_out;
+  const bool root = procs.rank() == 0;  // the one process that writes
   ctl.on_iteration = [&](const core::IterationRecord& r, const core::IterationState& st) {
-    if (!o.trace.empty()) {
+    if (!o.trace.empty() && root) {
       if (!trace) trace = make_trace();
       trace->append(r, &st);
     }
@@ -87,11 +101,11 @@ int run_command(const std::vector<std::string>& given_args, std::ostream& out, s
   };
   const auto res = method.run(models, comm, core::initial_parameters(models), ctl);
   if (tty) err << "\n";
-  if (!o.trace.empty() && !trace)
+  if (!o.trace.empty() && !trace && root)
     trace = make_trace();  // a run with no iteration still leaves a (complete, empty) trace
   if (trace) trace->finish(res.status);
   // Everything computed: now write.
-  write_run_outputs(o, cfg, res, models, theta_out, output_index, out);
+  if (root) write_run_outputs(o, cfg, res, models, theta_out, output_index, out);
   if (res.status.diverged) {
     err << "mdnpg run: " << res.status.text() << " ("
         << (res.status.iteration == 0 ? std::string("no record")
@@ -109,6 +123,7 @@ Command make_run_command() {
   c.name = "run";
   c.summary = "run MDNPG or a baseline on a multi-agent model and record the proof quantities per iteration";
   c.run = run_command;
+  c.distributes = true;
   return c;
 }
 

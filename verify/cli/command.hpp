@@ -26,6 +26,9 @@ struct Command {
   /// args excludes the program and subcommand names. Throws InvalidInput / CLI::Error for bad
   /// input (mapped to 2 by main), anything else for internal errors (1).
   std::function<int(const std::vector<std::string>& args, std::ostream& out, std::ostream& err)> run;
+  /// Runs across the K processes of `mpirun -n K` (run, rate, experiments; mpi_backend.hpp):
+  /// rank 0 prints and writes, the others compute their share. The rest refuse K > 1.
+  bool distributes = false;
 };
 
 Command make_exact_command();

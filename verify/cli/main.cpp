@@ -2,11 +2,14 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <memory>
+#include <sstream>
 #include <new>
 #include <string>
 #include <vector>
 
 #include "command.hpp"
+#include "mpi_backend.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/memory.hpp"
 
@@ -50,42 +53,70 @@ void usage(std::ostream& os) {
   for (const auto& c : commands())
     os << "  " << c.name << std::string(10 - std::min<std::size_t>(9, c.name.size()), ' ') << c.summary << "\n";
 }
+
+/// The command's exit code; under mpirun only rank 0 prints and writes (the others' output
+/// streams discard), and an error that not every process shares ends all of them.
+int dispatch(const mdnpg::cli::Command& c, std::vector<std::string> args, const mdnpg::cli::ProcessSession& session) {
+  using namespace mdnpg::cli;
+  const auto& procs = processes();
+  std::ostringstream discard;
+  const bool root = procs.rank() == 0;
+  std::ostream& out = root ? std::cout : discard;
+  std::ostream& err = root ? std::cerr : discard;
+  const auto failed = [&](int code) {
+    // An invalid input is found alike by every process before any message (the same arguments,
+    // files and checks); anything else may be one process's alone, and would leave the others
+    // waiting in a collective: end them all.
+    if (procs.size() > 1 && code != kExitInvalid) session.abort(code);
+    return code;
+  };
+  try {
+    take_max_memory(args);
+    if (procs.size() > 1 && !c.distributes)
+      throw mdnpg::InvalidInput("mpirun", "processes", "", std::to_string(procs.size()),
+                                "1 for mdnpg " + c.name + " (run, rate and experiments distribute over processes)");
+    return c.run(args, out, err);
+  } catch (const CLI::CallForHelp&) {
+    return kExitOk;  // help was printed by the command
+  } catch (const CLI::Error& e) {
+    err << "mdnpg " << c.name << ": " << e.what() << "\n(run 'mdnpg " << c.name << " --help')\n";
+    return kExitInvalid;
+  } catch (const mdnpg::InvalidInput& e) {
+    err << "mdnpg " << c.name << ": error: " << e.what() << "\n";
+    return kExitInvalid;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "mdnpg " << c.name << ": error: out of memory (an estimate missed an allocation: lower the sizes, "
+              << "or set --max-memory below what the machine has)\n";
+    return failed(kExitInternal);
+  } catch (const std::exception& e) {
+    std::cerr << "mdnpg " << c.name << ": internal error"
+              << (procs.size() > 1 ? " (rank " + std::to_string(procs.rank()) + ")" : "") << ": " << e.what() << "\n";
+    return failed(kExitInternal);
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace mdnpg::cli;
+  std::unique_ptr<ProcessSession> session;
+  try {
+    session = std::make_unique<ProcessSession>(&argc, &argv);
+  } catch (const mdnpg::InvalidInput& e) {
+    std::cerr << "mdnpg: error: " << e.what() << "\n";
+    return kExitInvalid;
+  }
   if (argc < 2) {
-    usage(std::cout);
+    if (processes().rank() == 0) usage(std::cout);
     return kExitOk;
   }
   const std::string name = argv[1];
   if (name == "--help" || name == "-h" || name == "help") {
-    usage(std::cout);
+    if (processes().rank() == 0) usage(std::cout);
     return kExitOk;
   }
   std::vector<std::string> args(argv + 2, argv + argc);
-  for (const auto& c : commands()) {
-    if (c.name != name) continue;
-    try {
-      take_max_memory(args);
-      return c.run(args, std::cout, std::cerr);
-    } catch (const CLI::CallForHelp&) {
-      return kExitOk;  // help was printed by the command
-    } catch (const CLI::Error& e) {
-      std::cerr << "mdnpg " << name << ": " << e.what() << "\n(run 'mdnpg " << name << " --help')\n";
-      return kExitInvalid;
-    } catch (const mdnpg::InvalidInput& e) {
-      std::cerr << "mdnpg " << name << ": error: " << e.what() << "\n";
-      return kExitInvalid;
-    } catch (const std::bad_alloc&) {
-      std::cerr << "mdnpg " << name << ": error: out of memory (an estimate missed an allocation: lower the sizes, "
-                << "or set --max-memory below what the machine has)\n";
-      return kExitInternal;
-    } catch (const std::exception& e) {
-      std::cerr << "mdnpg " << name << ": internal error: " << e.what() << "\n";
-      return kExitInternal;
-    }
-  }
+  for (const auto& c : commands())
+    if (c.name == name) return dispatch(c, std::move(args), *session);
   std::cerr << "mdnpg: unknown command '" << name << "'\n";
   usage(std::cerr);
   return kExitInvalid;

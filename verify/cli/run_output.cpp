@@ -50,7 +50,7 @@ void write_csv(const std::string& path, const json& cfg, const core::RunResult& 
 
 }  // namespace
 
-json run_config(const RunOptions& o, const RunGraph& g, int horizon, std::pair<int, int> output_index) {
+json run_config(const RunOptions& o, const RunGraph& g, int horizon, std::pair<int, int> output_index, int ranks) {
   // The flags' values: a method that runs with its own default for a flag not given (ppo's
   // eta = 0.01) still records the flag's default, as every configuration so far has.
   json cfg = {{"env", o.env},
@@ -65,6 +65,7 @@ json run_config(const RunOptions& o, const RunGraph& g, int horizon, std::pair<i
               {"batch", o.common.batch_size},
               {"baseline", o.common.baseline},
               {"threads", o.common.threads},
+              {"ranks", ranks},  // processes of mpirun -n K (1 without); the records do not depend on it
               {"seed", o.common.seed},
               {"exact_every", o.exact_every},
               {"output_rule", {{"agent", output_index.first}, {"iteration", output_index.second}}}};

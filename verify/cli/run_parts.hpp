@@ -76,8 +76,10 @@ struct RunGraph {
 RunGraph build_graph(const CLI::App& app, const RunOptions& o, int num_agents);
 
 /// The complete configuration, recorded in the trace header and in the CSV/JSON outputs: every
-/// flag's value (a method option of another method included), the output rule's draw.
-nlohmann::json run_config(const RunOptions& o, const RunGraph& g, int horizon, std::pair<int, int> output_index);
+/// flag's value (a method option of another method included), the output rule's draw, and the
+/// number of processes the agents ran on (`ranks`).
+nlohmann::json run_config(const RunOptions& o, const RunGraph& g, int horizon, std::pair<int, int> output_index,
+                          int ranks);
 
 /// Writes --json and --csv (if asked) and prints the summary table, the path average of
 /// ||grad V||^2 and ||grad V(theta_out)||^2 on `out`.

@@ -6,6 +6,8 @@
 #include "experiments_parts.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <cstring>
 #include <array>
 #include <cmath>
 #include <iomanip>
@@ -74,11 +76,51 @@ ExperimentSettings settings_for(const ExperimentOptions& o) {
 
 // ---- the runner ------------------------------------------------------------------------------
 
+namespace {
+/// A run's outcome as bytes (sizes and the doubles' own bits, NaN included) for the processes of
+/// mpirun, and back: outcome_from_bytes(outcome_bytes(r)) is r, bit for bit.
+std::string outcome_bytes(const RunOutcome& r) {
+  std::string b;
+  const auto put = [&](const void* p, std::size_t n) { b.append(static_cast<const char*>(p), n); };
+  for (const auto* v : {&r.values, &r.consensus, &r.tracking, &r.theta_bar}) {
+    const std::uint64_t n = v->size();
+    put(&n, sizeof n);
+    put(v->data(), v->size() * sizeof(double));
+  }
+  const std::uint64_t n = r.diverged.size();
+  put(&n, sizeof n);
+  b += r.diverged;
+  return b;
+}
+RunOutcome outcome_from_bytes(const std::string& b, std::size_t& at) {
+  const auto take = [&](void* p, std::size_t n) {
+    if (n > b.size() - at) throw std::runtime_error("experiments: a process sent a truncated run outcome");
+    std::memcpy(p, b.data() + at, n);
+    at += n;
+  };
+  const auto size = [&](std::size_t unit) {
+    std::uint64_t n = 0;
+    take(&n, sizeof n);
+    if (n > (b.size() - at) / unit) throw std::runtime_error("experiments: a process sent a malformed run outcome");
+    return static_cast<std::size_t>(n);
+  };
+  RunOutcome r;
+  for (auto* v : {&r.values, &r.consensus, &r.tracking, &r.theta_bar}) {
+    v->resize(size(sizeof(double)));
+    take(v->data(), v->size() * sizeof(double));
+  }
+  r.diverged.resize(size(1));
+  take(r.diverged.data(), r.diverged.size());
+  return r;
+}
+}  // namespace
+
 struct ExperimentRunner::Impl {
   ExperimentOptions options;
   ExperimentSettings settings;
   std::map<std::string, std::unique_ptr<Setting>> settings_by_key;
   std::map<std::string, RunOutcome> cache;  ///< config_key + "#" + replicate
+  const core::ProcessGroup* procs = &core::one_process();
 
   static constexpr double kEtaGrid = 0.001;  // NOTATION.md "Step size default": learns on the paper-reward GridWorld
   // MDNPG's direction (F + 0.1 I)^-1 y is up to 1/damping = 10 times the gradient's, and at
@@ -150,11 +192,36 @@ struct ExperimentRunner::Impl {
     std::vector<RunOutcome> out(todo.size());
     int done = static_cast<int>(specs.size() - todo.size());
     const int total = static_cast<int>(specs.size());
-    parallel_map(
-        todo.size(), options.threads, [&](std::size_t i) { out[i] = execute(*todo[i], options.root_seed); },
-        [&](std::size_t) {
-          if (progress) progress(++done, total);
-        });
+    const auto K = static_cast<std::size_t>(procs->size()), me = static_cast<std::size_t>(procs->rank());
+    if (K == 1) {
+      parallel_map(
+          todo.size(), options.threads, [&](std::size_t i) { out[i] = execute(*todo[i], options.root_seed); },
+          [&](std::size_t) {
+            if (progress) progress(++done, total);
+          });
+    } else {  // run i in process i mod K, then every outcome to every process
+      std::vector<std::size_t> mine;
+      for (std::size_t i = me; i < todo.size(); i += K) mine.push_back(i);
+      std::string failure;
+      try {
+        parallel_map(mine.size(), options.threads,
+                     [&](std::size_t k) { out[mine[k]] = execute(*todo[mine[k]], options.root_seed); });
+      } catch (const std::exception& e) {
+        failure = e.what();
+      }
+      if (!procs->all(failure.empty()))
+        throw std::runtime_error(failure.empty() ? "experiments: a run failed in another process"
+                                                 : "experiments: process " + std::to_string(me) + ": " + failure);
+      std::string bytes;
+      for (std::size_t i : mine) bytes += outcome_bytes(out[i]);
+      const auto all = procs->all_gather(bytes);
+      for (std::size_t q = 0; q < K; ++q) {
+        std::size_t at = 0;
+        for (std::size_t i = q; i < todo.size(); i += K) out[i] = outcome_from_bytes(all[q], at);
+      }
+      done = total;
+      if (progress) progress(done, total);
+    }
     for (std::size_t i = 0; i < todo.size(); ++i) cache.emplace(keys[i], std::move(out[i]));
   }
 
@@ -511,8 +578,10 @@ struct ExperimentRunner::Impl {
   }
 };
 
-ExperimentRunner::ExperimentRunner(ExperimentOptions options) : impl_(std::make_unique<Impl>()) {
+ExperimentRunner::ExperimentRunner(ExperimentOptions options, const core::ProcessGroup& procs)
+    : impl_(std::make_unique<Impl>()) {
   validate(options);
+  impl_->procs = &procs;
   impl_->options = std::move(options);
   impl_->settings = settings_for(impl_->options);
 }

@@ -9,6 +9,8 @@
 #include <optional>
 
 #include "mdnpg/tabular/error.hpp"
+#include <stdexcept>
+#include <thread>
 #include "mdnpg/tabular/json_input.hpp"
 #include "mdnpg/verify/files.hpp"
 #include "mdnpg/verify/parallel_map.hpp"
@@ -74,7 +76,61 @@ RateCell fisher_cell(const std::vector<RateCell>& cells) {
 }
 }  // namespace
 
-RateStudyResult run_rate_study(const RateStudyOptions& o, const std::string& out_dir, const RateProgress& progress) {
+namespace {
+/// The sweep over the processes of `procs` (size > 1): rounds of K x threads cells in
+/// costliest-first order, position p of a round to rank p mod K; after each round rank 0
+/// gathers the finished cell files, writes them and reads their results back (so an interrupted
+/// sweep resumes from the last round, and every result goes through the bytes a serial run
+/// writes and a resumed one reads). Only rank 0 returns the cells; the others return none.
+void distributed_sweep(const RateStudyOptions& o, const std::vector<RateCell>& cells,
+                       const std::vector<std::size_t>& order, const fs::path& dir, const json& fp,
+                       const core::ProcessGroup& procs, const RateProgress& progress, RateStudyResult& out) {
+  const auto K = static_cast<std::size_t>(procs.size()), me = static_cast<std::size_t>(procs.rank());
+  const std::size_t threads =
+      o.threads > 0 ? static_cast<std::size_t>(o.threads) : std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t per_round = K * threads;
+  out.cells.assign(me == 0 ? cells.size() : 0, CellResult{});
+  int done = 0;
+  for (std::size_t start = 0; start < order.size(); start += per_round) {
+    std::vector<std::size_t> mine;
+    for (std::size_t p = start + me; p < std::min(order.size(), start + per_round); p += K) mine.push_back(order[p]);
+    std::vector<json> finished(mine.size());
+    std::string failure;
+    try {
+      parallel_map(mine.size(), o.threads, [&](std::size_t k) {
+        const std::size_t i = mine[k];
+        const std::string path = (dir / (cells[i].id() + ".json")).string();
+        bool bad = false;
+        auto r = read_cell(path, fp, cells[i], &bad);
+        const bool from_disk = r.has_value();
+        if (!r) r = run_cell(o, cells[i]);
+        const json file = {
+            {"code", cell_code_version()}, {"study", fp}, {"cell", cell_key(cells[i])}, {"result", to_json(*r)}};
+        finished[k] = {{"index", i}, {"from_disk", from_disk}, {"invalid", bad}, {"file", file.dump(1) + "\n"}};
+      });
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+    if (!procs.all(failure.empty()))
+      throw std::runtime_error(failure.empty() ? "rate study: a cell failed in another process"
+                                               : "rate study: process " + std::to_string(me) + ": " + failure);
+    const auto gathered = procs.gather(json(finished).dump());
+    for (const auto& text : gathered)  // rank 0 only: every process's finished cells
+      for (const auto& item : json::parse(text)) {
+        const auto i = item.at("index").get<std::size_t>();
+        const auto file = item.at("file").get<std::string>();
+        write_file_atomically((dir / (cells[i].id() + ".json")).string(), file);
+        out.cells[i] = cell_from_json(json::parse(file).at("result"));
+        if (item.at("from_disk").get<bool>()) ++out.cells_from_disk;
+        if (item.at("invalid").get<bool>()) ++out.cells_recomputed_invalid;
+        if (progress) progress(++done, static_cast<int>(cells.size()), out.cells_from_disk);
+      }
+  }
+}
+}  // namespace
+
+RateStudyResult run_rate_study(const RateStudyOptions& o, const std::string& out_dir, const RateProgress& progress,
+                               const core::ProcessGroup& procs) {
   validate(o);
   const auto cells = enumerate_cells(o);
   const fs::path dir = fs::path(out_dir) / "cells";
@@ -85,6 +141,13 @@ RateStudyResult run_rate_study(const RateStudyOptions& o, const std::string& out
   const json fp = study_fingerprint(o);
   const auto order = costliest_first(cells);
   RateStudyResult out;
+  if (procs.size() > 1) {
+    distributed_sweep(o, cells, order, dir, fp, procs, progress, out);
+    if (procs.rank() != 0) return out;  // rank 0 fits and writes
+    out.fits = fit_rates(o, out.cells);
+    out.fisher = fisher_at_end(o, fisher_cell(cells));
+    return out;
+  }
   std::vector<CellResult> results(cells.size());
   std::vector<char> from_disk(cells.size(), 0), invalid(cells.size(), 0);
   int done = 0;

@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "mdnpg/core/communicator.hpp"
 #include "mdnpg/tabular/policy.hpp"
 
 namespace mdnpg::core::detail {
@@ -57,6 +58,12 @@ void parallel_for(int n, int threads, F f) {
       for (int i = w; i < n; i += k) f(i);
     });
   for (auto& th : pool) th.join();
+}
+
+/// f(i) for the agents i of `agents` (the process's own, Communicator::local_agents()), as above.
+template <class F>
+void parallel_for(AgentRange agents, int threads, F f) {
+  parallel_for(agents.size(), threads, [&](int k) { f(agents.begin + k); });
 }
 
 }  // namespace mdnpg::core::detail

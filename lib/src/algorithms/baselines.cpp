@@ -221,8 +221,9 @@ RunResult detail::run_entropy_regularized_pg(const AgentModels& models, const Co
   res.seed = o.seed;
   MatrixXd Theta(d, n), G(d, n), Gex(d, n);
   for (int i = 0; i < n; ++i) Theta.col(i) = as_vec(theta0);
+  const AgentRange local = comm.local_agents();
   for (int t = 0; t <= o.iterations; ++t) {
-    for (int i = 0; i < n; ++i) {
+    for (int i = local.begin; i < local.end; ++i) {
       const auto& mdp = models.mdps[static_cast<std::size_t>(i)];
       const SoftmaxPolicy<double> p(models.parametrization, col(Theta, i));
       const auto tab = tabular::policy_table(p);
@@ -236,8 +237,11 @@ RunResult detail::run_entropy_regularized_pg(const AgentModels& models, const Co
       if (ctl.exact_at(t, o.iterations))  // for the records only (RunControl::exact_every)
         set_col(Gex, i, exact_entropy_regularized(mdp, p, o.entropy_weight).regularized_gradient);
     }
+    comm.share(G);
+    if (ctl.exact_at(t, o.iterations)) comm.share(Gex);
     MatrixXd Theta_next = Theta;
     comm.mix(Theta_next);
+    comm.share(Theta_next);  // every process decides divergence and records alike
     Theta_next += o.step_size * G;
     res.status = first_non_finite(t, {{"g^t (gradient estimate)", &G}, {"theta^{t+1}", &Theta_next}});
     if (res.status.diverged) break;  // theta_final below is theta^t, the last finite iterate

@@ -25,7 +25,7 @@ using detail::set_col;
 class Runner {
  public:
   Runner(const AgentModels& m, const Communicator& c, const MdnpgOptions& o)
-      : m_(m), comm_(c), o_(o), n_(c.num_agents()), d_(m.parametrization->num_params()) {
+      : m_(m), comm_(c), o_(o), n_(c.num_agents()), d_(m.parametrization->num_params()), local_(c.local_agents()) {
     for (int i = 0; i < n_; ++i) rng_.emplace_back(derive_seed(o.seed, static_cast<std::uint64_t>(i)));
     last_tau_.resize(static_cast<std::size_t>(n_));
     last_on_.resize(static_cast<std::size_t>(n_));
@@ -130,23 +130,28 @@ class Runner {
         (o_.preconditioner.kind != PreconditionerKind::Identity && !o_.sampled_fisher);
     const auto analyse_all = [&](const MatrixXd& Th, int t) {
       if (!algorithm_needs_analysis && !ctl.exact_at(t, o_.iterations) && !ctl.exact_detail) return;
-      parallel_for(n_, o_.threads, [&](int i) {
+      parallel_for(local_, o_.threads, [&](int i) {
         an[static_cast<std::size_t>(i)] = own(Th, i);
         set_col(G, i, an[static_cast<std::size_t>(i)].gradient);
       });
+      comm_.share(G);  // for the records' estimator errors
     };
     // Initialisation (t = 0): v^0, y^1 = W v^0, d^0 = H^0 y^1, theta^1 = W (theta^0 + eta d^0).
     analyse_all(Theta, 0);
-    parallel_for(n_, o_.threads, [&](int i) { set_col(V, i, initial_estimate(Theta, i, col(G, i))); });
+    parallel_for(local_, o_.threads, [&](int i) { set_col(V, i, initial_estimate(Theta, i, col(G, i))); });
+    comm_.share(V);
     Y = V;
     comm_.mix(Y);
+    comm_.share(Y);
     std::vector<double> omegas(static_cast<std::size_t>(n_), 1.0);
     for (int t = 0; t <= o_.iterations; ++t) {
-      parallel_for(n_, o_.threads, [&](int i) {
+      parallel_for(local_, o_.threads, [&](int i) {
         set_col(D, i, precondition(an[static_cast<std::size_t>(i)], policy(Theta, i), col(Y, i), i));
       });
+      comm_.share(D);
       MatrixXd Theta_next = Theta + eta * D;
       comm_.mix(Theta_next);
+      comm_.share(Theta_next);  // every process decides divergence and records alike
       const MatrixXd omega = as_agent_row(omegas);
       res.status = first_non_finite(t, {{"v^t (gradient estimate)", &V},
                                         {"omega^t (importance weight)", &omega},
@@ -182,12 +187,15 @@ class Runner {
       Theta = Theta_next;
       analyse_all(Theta, t + 1);
       MatrixXd V_next(d_, n_);
-      parallel_for(n_, o_.threads, [&](int i) {
+      parallel_for(local_, o_.threads, [&](int i) {
         set_col(V_next, i,
                 next_estimate(Theta_prev, Theta, i, col(V, i), col(G, i), omegas[static_cast<std::size_t>(i)]));
       });
+      comm_.share(V_next);
+      comm_.share(omegas);
       Y = Y + V_next - V;
       comm_.mix(Y);
+      comm_.share(Y);
       V = V_next;
     }
     res.completed_iterations = static_cast<int>(res.records.size());
@@ -266,8 +274,9 @@ class Runner {
       r.value_at_mean = at_mean.value;
       r.grad_norm2_at_mean = at_mean.gradient.squaredNorm();
       std::vector<double> gn(static_cast<std::size_t>(n_));
-      parallel_for(n_, o_.threads,
+      parallel_for(local_, o_.threads,
                    [&](int i) { gn[static_cast<std::size_t>(i)] = global(Theta.col(i)).gradient.squaredNorm(); });
+      comm_.share(gn);  // the n global gradients, each computed by the process owning agent i
       for (double x : gn) r.grad_norm2_avg += x / n_;  // summed in agent order: thread-count independent
       r.estimator_error = (V - G).squaredNorm();
       r.mean_estimator_error = (V - G).rowwise().mean().squaredNorm();
@@ -294,6 +303,7 @@ class Runner {
   const Communicator& comm_;
   const MdnpgOptions& o_;
   int n_, d_;
+  AgentRange local_;  ///< the agents this process computes (Communicator::local_agents())
   std::vector<Rng> rng_;
   std::vector<Trajectory> last_tau_;         ///< tau_i^t, the trajectory behind v_i^t (for the sampled Fisher)
   std::vector<PolicyOnTrajectory> last_on_;  ///< evaluate_on(tau_i^t, theta_i^t), shared with the sampled Fisher
@@ -335,6 +345,9 @@ RunResult detail::run_mdnpg(const AgentModels& models, const Communicator& comm,
                             const MdnpgOptions& options, const RunControl& control) {
   if (comm.num_agents() < 1) throw InvalidInput("mdnpg", "num_agents", "", std::to_string(comm.num_agents()), ">= 1");
   validate_run_inputs("mdnpg", models, theta0, comm.num_agents());
+  if (control.exact_detail && comm.ranks() > 1)
+    throw InvalidInput("mdnpg", "exact detail (--trace-level exact)", "", std::to_string(comm.ranks()) + " processes",
+                       "one process: the exact detail reads every agent's own analysis and trajectories");
   Runner r(models, comm, options);
   return r.run(theta0, control);
 }

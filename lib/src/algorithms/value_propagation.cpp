@@ -148,9 +148,10 @@ ValuePropagationRun run_loop(const AgentModels& models, const Communicator& comm
   std::vector<SoftmaxPolicy<double>> pol;
   for (int i = 0; i < n; ++i) pol.emplace_back(models.parametrization, col(Theta, i));
   const MatrixXd nan = MatrixXd::Constant(d, n, kNaN);
+  const AgentRange local = comm.local_agents();
   for (int t = 0; t <= o.iterations; ++t) {
     // B fresh trajectories per agent at theta_i^t.
-    parallel_for(n, o.threads, [&](int i) {
+    parallel_for(local, o.threads, [&](int i) {
       pol[uz(i)] = SoftmaxPolicy<double>(models.parametrization, col(Theta, i));
       const auto tab = tabular::policy_table(pol[uz(i)]);
       auto& b = batch[uz(i)];
@@ -159,24 +160,30 @@ ValuePropagationRun run_loop(const AgentModels& models, const Communicator& comm
     });
     // Dual ascent (the loss -Lhat descended), M times, giving rho^{t+1}.
     for (int m = 0; m < o.dual_steps; ++m) {
-      parallel_for(n, o.threads, [&](int i) {
+      parallel_for(local, o.threads, [&](int i) {
         set_col(GR, i,
                 sampled_saddle_gradients(batch[uz(i)], pol[uz(i)], col(V, i), col(Rho, i), gamma, lambda).grad_dual);
       });
+      comm.share(GR);
       comm.mix(Rho);
+      comm.share(Rho);  // the Adam steps below act on every column, alike in every process
       Rho += o.dual_step_size * step_dual((-dual_sign) * GR);
     }
     // Primal descent at (V^t, theta^t, rho^{t+1}).
-    parallel_for(n, o.threads, [&](int i) {
+    parallel_for(local, o.threads, [&](int i) {
       const auto g = sampled_saddle_gradients(batch[uz(i)], pol[uz(i)], col(V, i), col(Rho, i), gamma, lambda);
       set_col(GV, i, g.grad_value);
       set_col(GT, i, g.grad_theta);
     });
+    comm.share(GV);
+    comm.share(GT);
     D = step_theta(policy_sign * GT);  // d^t: -grad_theta Lhat (SGD); negated for the broken variant
     MatrixXd V_next = V, Theta_next = Theta;
     comm.mix(V_next);
+    comm.share(V_next);
     V_next += o.value_step_size * step_value(GV);
     comm.mix(Theta_next);
+    comm.share(Theta_next);  // every process decides divergence and records alike
     Theta_next += o.policy_step_size * D;
     res.status = first_non_finite(t, {{"grad_theta Lhat (gradient estimate)", &GT},
                                       {"grad_V Lhat (gradient estimate)", &GV},

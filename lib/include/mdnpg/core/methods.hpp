@@ -94,6 +94,9 @@ struct MethodEntry {
   /// Builds the implementation's options from checked values (and validates what one option's
   /// spec cannot: the preconditioner's damping, which depends on its kind); returns the run.
   std::function<PreparedRun(const MethodArgs&)> prepare;
+  /// Its agents can be spread over processes (Communicator::local_agents(), `mpirun -n K mdnpg
+  /// run`): every decentralized method; the centralized and single-agent ones run in one.
+  bool distributes() const { return !centralized && !single_agent; }
 };
 
 /// Every registered method, in registration order (the order of --help).

@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "mdnpg/core/processes.hpp"
+
 namespace mdnpg::verify {
 
 enum class ExperimentSize {
@@ -70,7 +72,10 @@ ExperimentSettings settings_for(const ExperimentOptions& o);
 /// configuration and the root seed).
 class ExperimentRunner {
  public:
-  explicit ExperimentRunner(ExperimentOptions options);  ///< validates (throws InvalidInput)
+  /// Validates (throws InvalidInput). Over the processes of `procs` (mpirun -n K) each batch of
+  /// runs is spread over the ranks and every process gets every outcome (its bytes), so the
+  /// documents are identical in every process (rank 0 writes them) and to one process's.
+  explicit ExperimentRunner(ExperimentOptions options, const core::ProcessGroup& procs = core::one_process());
   ~ExperimentRunner();
   ExperimentRunner(const ExperimentRunner&) = delete;
   ExperimentRunner& operator=(const ExperimentRunner&) = delete;

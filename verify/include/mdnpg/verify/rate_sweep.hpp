@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "mdnpg/core/processes.hpp"
 #include "mdnpg/verify/rate_fit.hpp"
 
 namespace mdnpg::verify {
@@ -27,7 +28,11 @@ using RateProgress = std::function<void(int done, int total, int from_disk)>;
 /// Runs the sweep, writing DIR/cells/<id>.json atomically as each cell finishes; cells already
 /// in DIR/cells (same study fingerprint and cell) are read back instead of recomputed, so an
 /// interrupted study resumes, and the final results are bit-identical to an uninterrupted run.
-RateStudyResult run_rate_study(const RateStudyOptions& o, const std::string& out_dir,
-                               const RateProgress& progress = {});
+///
+/// Over the processes of `procs` (mpirun -n K, core/processes.hpp) the cells are spread over
+/// the ranks and rank 0 writes every file; the results are byte-identical to one process's.
+/// Only rank 0's result holds the cells and fits (the others': none).
+RateStudyResult run_rate_study(const RateStudyOptions& o, const std::string& out_dir, const RateProgress& progress = {},
+                               const core::ProcessGroup& procs = core::one_process());
 
 }  // namespace mdnpg::verify
