@@ -26,16 +26,21 @@ foreach(t ${CLI_TESTS})
 endforeach()
 
 # The MPI backend (mpi_cli.py, lib/MPI.md): mpirun -n 2|3|4 against one process, when the build
-# has MPI. Under the sanitizers leak detection is off for this test alone: Open MPI keeps
-# allocations of MPI_Init past MPI_Finalize (its own, not ours), and every other test runs the
-# same code paths of ours (the in-process backend) with leak detection on.
+# has MPI. Under the sanitizers, leak detection stays on with the suppressions of
+# lsan_openmpi.supp: Open MPI keeps allocations of MPI_Init past MPI_Finalize, and a leak is
+# suppressed only when an allocation frame lies in one of its libraries. Full unwinding
+# (fast_unwind_on_malloc=0) because Open MPI is built without frame pointers: with the fast
+# unwinder its stacks stop after one frame and no suppression can match.
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
-  add_test(NAME cli.mpi_cli
-           COMMAND ${MDNPG_CLI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_cli.py $<TARGET_FILE:mdnpg> ${MPIEXEC_EXECUTABLE})
+  set(mpi_test_args $<TARGET_FILE:mdnpg> ${MPIEXEC_EXECUTABLE})
+  if(MDNPG_SANITIZE)
+    list(APPEND mpi_test_args --reduced)  # every run about ten times slower: fewer methods and cells
+  endif()
+  add_test(NAME cli.mpi_cli COMMAND ${MDNPG_CLI_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_cli.py ${mpi_test_args})
   set_tests_properties(cli.mpi_cli PROPERTIES LABELS "cli;mpi" TIMEOUT 900)
   if(MDNPG_SANITIZE)
     set_tests_properties(cli.mpi_cli PROPERTIES ENVIRONMENT
-                         "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+                         "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_openmpi.supp:print_suppressions=0;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
   endif()
 else()
   message(STATUS "MPI not found: the MPI test (tests/cli/mpi_cli.py) is not registered")

@@ -1,6 +1,8 @@
 """The MPI backend (lib/MPI.md): `mpirun -n K mdnpg run|rate|experiments` gives the bytes of one
 process. Registered by tests/cli/CMakeLists.txt only when the build found MPI:
-    python3 mpi_cli.py <mdnpg> <mpiexec>
+    python3 mpi_cli.py <mdnpg> <mpiexec> [--reduced]
+--reduced (the sanitizer build, where every run is about ten times slower): fewer methods and
+cells, every kind of comparison and refusal kept.
 
 Evidence, not a self-comparison: the serial run uses InProcessCommunicator (every agent in one
 process, no message), the K-process run the MPI communicator (agents in blocks over the ranks,
@@ -22,6 +24,7 @@ import tempfile
 from cli_harness import MDNPG, check, finish, run  # noqa: E402
 
 MPIEXEC = sys.argv[2]
+REDUCED = "--reduced" in sys.argv[3:]
 LAUNCH = [MPIEXEC, "--allow-run-as-root", "--oversubscribe", "--bind-to", "none"]
 
 
@@ -71,6 +74,8 @@ try:
         ("entropy-pg", ["--env", "garnet-multitask", "--agents", "6"]),
         ("value-propagation", ["--threads", "2"]),
     ]
+    if REDUCED:
+        cases = [cases[0], cases[6], cases[7]]
     for algo, extra in cases:
         base = ["run", "--algorithm", algo, "--iterations", "12", *extra]
         rc, _, err = run(*base, "--json", "s.json", "--csv", "s.csv")
@@ -122,7 +127,7 @@ try:
               not os.path.exists("x.json") and not os.path.exists("x.trace"))
 
     # The rate sweep over 3 processes: the bytes of one process; resumed over 2 after a partial loss.
-    rate = ["rate", "--quick", "--threads", "1", "--seeds", "2"]
+    rate = ["rate", "--quick", "--threads", "1", "--seeds", "2"] + (["--algorithms", "mdnpg"] if REDUCED else [])
     rc, out_s, err = run(*rate, "--out", "rs")
     rc2, out_m, err2 = mpirun(3, *rate, "--out", "rm")
     check("rate serial and mpirun -n 3 exit 0", rc == 0 and rc2 == 0, (err + err2)[-400:])
