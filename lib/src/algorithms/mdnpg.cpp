@@ -92,12 +92,11 @@ class Runner {
   }
 
   /// v_i^{t+1} from v_i^t with theta_i^t -> theta_i^{t+1}.
-  std::vector<double> next_estimate(const MatrixXd& Theta_prev, const MatrixXd& Theta, int i,
+  std::vector<double> next_estimate(const SoftmaxPolicy<double>& p_old, const SoftmaxPolicy<double>& p_new, int i,
                                     const std::vector<double>& v_prev, const std::vector<double>& exact_grad,
                                     double& omega) {
     omega = 1.0;
     if (o_.gradient != GradientSource::Reinforce) return noisy(exact_grad, i);
-    const auto p_new = policy(Theta, i), p_old = policy(Theta_prev, i);
     const auto& mdp = m_.mdps[static_cast<std::size_t>(i)];
     auto& tau = last_tau_[static_cast<std::size_t>(i)];
     // table_[i] holds pi(theta_i^t) (drawn from at the previous step): it gives the old policy on
@@ -121,6 +120,10 @@ class Runner {
     const double eta = o_.step_size;
     MatrixXd Theta(d_, n_), V(d_, n_), Y(d_, n_), D(d_, n_), G(d_, n_);  // G: exact grad V_i(theta_i^t)
     for (int i = 0; i < n_; ++i) Theta.col(i) = Eigen::Map<const VectorXd>(theta0.data(), d_);
+    // pi(theta_i^t) of each agent, built once per step: the preconditioner at t and the old policy
+    // of the step t -> t+1 read it.
+    std::vector<SoftmaxPolicy<double>> pol;
+    for (int i = 0; i < n_; ++i) pol.push_back(policy(Theta, i));
     std::vector<tabular::ExactAnalysis<double>> an(static_cast<std::size_t>(n_));
     // The exact analysis of each agent's own model at its copy: needed by the algorithm itself for
     // the exact-gradient sources and the exact Fisher; otherwise only by the records (G, for the
@@ -146,7 +149,7 @@ class Runner {
     std::vector<double> omegas(static_cast<std::size_t>(n_), 1.0);
     for (int t = 0; t <= o_.iterations; ++t) {
       parallel_for(local_, o_.threads, [&](int i) {
-        set_col(D, i, precondition(an[static_cast<std::size_t>(i)], policy(Theta, i), col(Y, i), i));
+        set_col(D, i, precondition(an[static_cast<std::size_t>(i)], pol[static_cast<std::size_t>(i)], col(Y, i), i));
       });
       comm_.share(D);
       MatrixXd Theta_next = Theta + eta * D;
@@ -183,13 +186,14 @@ class Runner {
         break;
       }
       // Step t -> t+1: new trajectories at theta^{t+1}, v^{t+1}, y^{t+2}.
-      const MatrixXd Theta_prev = Theta;
       Theta = Theta_next;
       analyse_all(Theta, t + 1);
       MatrixXd V_next(d_, n_);
       parallel_for(local_, o_.threads, [&](int i) {
-        set_col(V_next, i,
-                next_estimate(Theta_prev, Theta, i, col(V, i), col(G, i), omegas[static_cast<std::size_t>(i)]));
+        auto& p = pol[static_cast<std::size_t>(i)];
+        auto p_new = policy(Theta, i);
+        set_col(V_next, i, next_estimate(p, p_new, i, col(V, i), col(G, i), omegas[static_cast<std::size_t>(i)]));
+        p = std::move(p_new);
       });
       comm_.share(V_next);
       comm_.share(omegas);
