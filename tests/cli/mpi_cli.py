@@ -126,6 +126,22 @@ try:
         check(f"mpirun -n 2 {' '.join(args[:3])}: nothing written",
               not os.path.exists("x.json") and not os.path.exists("x.trace"))
 
+    # An error found by rank 0 alone, after the others entered a collective, ends every process
+    # (no hang): a trace rank 0 cannot create, an --out that is a file.
+    with open("a-file", "w") as f:
+        f.write("x")
+    for args, what in [
+        (["run", "--iterations", "30", "--trace", "no-such-dir/x.trace"], "no-such-dir"),
+        (["experiments", "--iterations", "3", "--seeds", "1", "--only", "multitask_ring", "--out", "a-file"],
+         "--out"),
+    ]:
+        try:
+            rc, _, err = mpirun(2, *args, timeout=120)
+        except subprocess.TimeoutExpired:
+            rc, err = None, "timed out: a process waits in a collective"
+        check(f"mpirun -n 2 {args[0]} failing on rank 0 alone: exit 2, no hang", rc == 2, f"rc {rc}: {err[-300:]}")
+        check(f"mpirun -n 2 {args[0]} failing on rank 0 alone: names {what}", what in err, err[-300:])
+
     # The rate sweep over 3 processes: the bytes of one process; resumed over 2 after a partial loss.
     rate = ["rate", "--quick", "--threads", "1", "--seeds", "2"] + (["--algorithms", "mdnpg"] if REDUCED else [])
     rc, out_s, err = run(*rate, "--out", "rs")

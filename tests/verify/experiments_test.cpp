@@ -84,7 +84,8 @@ TEST(Experiments, EveryDocumentFollowsThePinnedFormat) {
         for (const auto& row : d.at("rows")) {
           ASSERT_EQ(row.size(), cols.size());
           EXPECT_TRUE(row[0].is_string());
-          for (std::size_t j = 1; j < row.size(); ++j) EXPECT_TRUE(row[j].is_number());
+          for (std::size_t j = 1; j < row.size(); ++j)  // reports/FORMAT.md: string, number, boolean or null
+            EXPECT_TRUE(row[j].is_number() || row[j].is_string() || row[j].is_boolean() || row[j].is_null()) << row[j];
         }
         continue;
       }

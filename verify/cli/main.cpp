@@ -2,10 +2,12 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <chrono>
 #include <memory>
 #include <sstream>
 #include <new>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "command.hpp"
@@ -63,11 +65,20 @@ int dispatch(const mdnpg::cli::Command& c, std::vector<std::string> args, const 
   const bool root = procs.rank() == 0;
   std::ostream& out = root ? std::cout : discard;
   std::ostream& err = root ? std::cerr : discard;
-  const auto failed = [&](int code) {
-    // An invalid input is found alike by every process before any message (the same arguments,
-    // files and checks); anything else may be one process's alone, and would leave the others
-    // waiting in a collective: end them all.
-    if (procs.size() > 1 && code != kExitInvalid) session.abort(code);
+  // Across processes every error ends them all (MPI_Abort with the same exit code): an error found
+  // by one process alone (rank 0's output files, a trace it cannot create) would leave the others
+  // waiting in a collective. Rank 0 prints its message and aborts at once; another rank waits a
+  // moment first, so that an error every process found (an invalid option) is printed once, by
+  // rank 0, and prints its own (with its rank) only when rank 0 has not ended the run by then.
+  const auto failed = [&](const std::string& message, int code) {
+    if (root) std::cerr << message << std::flush;
+    if (procs.size() > 1) {
+      if (!root) {
+        std::this_thread::sleep_for(std::chrono::seconds(2));
+        std::cerr << "(rank " << procs.rank() << ") " << message << std::flush;
+      }
+      session.abort(code);
+    }
     return code;
   };
   try {
@@ -79,19 +90,16 @@ int dispatch(const mdnpg::cli::Command& c, std::vector<std::string> args, const 
   } catch (const CLI::CallForHelp&) {
     return kExitOk;  // help was printed by the command
   } catch (const CLI::Error& e) {
-    err << "mdnpg " << c.name << ": " << e.what() << "\n(run 'mdnpg " << c.name << " --help')\n";
-    return kExitInvalid;
+    return failed("mdnpg " + c.name + ": " + e.what() + "\n(run 'mdnpg " + c.name + " --help')\n", kExitInvalid);
   } catch (const mdnpg::InvalidInput& e) {
-    err << "mdnpg " << c.name << ": error: " << e.what() << "\n";
-    return kExitInvalid;
+    return failed("mdnpg " + c.name + ": error: " + e.what() + "\n", kExitInvalid);
   } catch (const std::bad_alloc&) {
-    std::cerr << "mdnpg " << c.name << ": error: out of memory (an estimate missed an allocation: lower the sizes, "
-              << "or set --max-memory below what the machine has)\n";
-    return failed(kExitInternal);
+    return failed("mdnpg " + c.name +
+                      ": error: out of memory (an estimate missed an allocation: lower the sizes, or set --max-memory "
+                      "below what the machine has)\n",
+                  kExitInternal);
   } catch (const std::exception& e) {
-    std::cerr << "mdnpg " << c.name << ": internal error"
-              << (procs.size() > 1 ? " (rank " + std::to_string(procs.rank()) + ")" : "") << ": " << e.what() << "\n";
-    return failed(kExitInternal);
+    return failed("mdnpg " + c.name + ": internal error: " + e.what() + "\n", kExitInternal);
   }
 }
 }  // namespace

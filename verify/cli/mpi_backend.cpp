@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <limits>
 #include <cstdlib>
 #include <map>
 #include <set>
@@ -67,7 +68,7 @@ class MpiProcesses final : public core::ProcessGroup {
       all.resize(std::max<std::size_t>(total, 1));
     }
     mpi_check(
-        MPI_Gatherv(mine.data(), len, MPI_CHAR, all.data(), lens.data(), displs.data(), MPI_CHAR, 0, MPI_COMM_WORLD),
+        MPI_Gatherv(mine.data(), len, MPI_BYTE, all.data(), lens.data(), displs.data(), MPI_BYTE, 0, MPI_COMM_WORLD),
         "MPI_Gatherv");
     std::vector<std::string> out;
     if (r == 0)
@@ -88,7 +89,7 @@ class MpiProcesses final : public core::ProcessGroup {
     }
     std::string all(std::max<std::size_t>(total, 1), '\0');
     mpi_check(
-        MPI_Allgatherv(mine.data(), len, MPI_CHAR, all.data(), lens.data(), displs.data(), MPI_CHAR, MPI_COMM_WORLD),
+        MPI_Allgatherv(mine.data(), len, MPI_BYTE, all.data(), lens.data(), displs.data(), MPI_BYTE, MPI_COMM_WORLD),
         "MPI_Allgatherv");
     std::vector<std::string> out;
     for (int q = 0; q < k; ++q)
@@ -173,7 +174,11 @@ class MpiCommunicator final : public core::Communicator {
     mpi_check(MPI_Neighbor_alltoallv(sbuf.empty() ? &ddummy : sbuf.data(), ip(scount), ip(sdispl), MPI_DOUBLE,
                                      rbuf.empty() ? &ddummy : rbuf.data(), ip(rcount), ip(rdispl), MPI_DOUBLE, graph_),
               "MPI_Neighbor_alltoallv");
-    Eigen::MatrixXd in = X;  // local columns as they are, the neighbours' columns as received
+    // The local columns as they are, the neighbours' columns as received, every other column NaN:
+    // the mix reads nothing but what this process owns or was sent (a broken exchange shows in
+    // the records, which tests/cli/mpi_cli.py compares with one process's).
+    Eigen::MatrixXd in = Eigen::MatrixXd::Constant(X.rows(), X.cols(), std::numeric_limits<double>::quiet_NaN());
+    in.middleCols(local_.begin, local_.size()) = X.middleCols(local_.begin, local_.size());
     std::size_t at = 0;
     for (const auto& cols : recv_cols_)
       for (int j : cols) {

@@ -28,9 +28,10 @@ using namespace experiments_internal;
 // ---- options ---------------------------------------------------------------------------------
 
 const std::vector<std::string>& experiment_names() {
-  static const std::vector<std::string> names = {
-      "multitask_ring",           "multitask_dense", "multitask_bipartite", "multitask_beta",     "single_agent",
-      "single_agent_mountaincar", "coop_nav",        "generalization",      "consensus_tracking", "topologies"};
+  static const std::vector<std::string> names = {"multitask_ring", "multitask_dense", "multitask_bipartite",
+                                                 "multitask_beta", "single_agent",    "single_agent_mountaincar",
+                                                 "coop_nav",       "generalization",  "consensus_tracking",
+                                                 "topologies",     "conditions"};
   return names;
 }
 
@@ -218,6 +219,9 @@ struct ExperimentRunner::Impl {
       for (std::size_t q = 0; q < K; ++q) {
         std::size_t at = 0;
         for (std::size_t i = q; i < todo.size(); i += K) out[i] = outcome_from_bytes(all[q], at);
+        if (at != all[q].size())
+          throw std::runtime_error("experiments: process " + std::to_string(q) + " sent " +
+                                   std::to_string(all[q].size() - at) + " bytes more than its run outcomes");
       }
       done = total;
       if (progress) progress(done, total);
@@ -433,6 +437,33 @@ struct ExperimentRunner::Impl {
     return r;
   }
 
+  /// The `conditions` experiment: every MDNPG-loop setting the experiments above run (the same
+  /// constants, settings and T), against the Theorem's and the Corollary's conditions.
+  ExperimentResult conditions() {
+    const double eps = std::get<double>(core::option_spec("damping").default_value);
+    const int B = std::get<int>(core::option_spec("batch").default_value);
+    std::vector<ConditionCase> cases;
+    const auto add = [&](const std::string& experiment, const std::string& name, const Setting* s, double eta,
+                         double beta, int T) {
+      cases.push_back({experiment, name, s, eta, beta, B, static_cast<double>(T), eps,
+                       true});  // kMdnpg, kMomentumNpg: sampled Fisher
+    };
+    for (const auto& [key, label] : kPaperTopologies) {
+      const Setting* s = setting(std::string("multitask/") + key);
+      for (double eta : {kEtaGridNpg, kEtaGrid})
+        add(std::string("multitask ") + label, "MDNPG eta = " + format_general(eta), s, eta, kBetaMulti,
+            settings.multitask_iterations);
+    }
+    for (double b : settings.betas)
+      add("multitask_beta", "MDNPG beta = " + format_general(b), setting("multitask/paper-ring"), kEtaGridNpg, b,
+          settings.multitask_iterations);
+    add("single_agent", "momentum NPG", setting("single"), kEtaGrid, kBetaSingle, settings.single_agent_iterations);
+    add("single_agent_mountaincar", "momentum NPG", setting("mountaincar"), kEtaCar, kBetaCar,
+        settings.single_agent_iterations);
+    add("coop_nav", "MDNPG", setting("coop/ring"), kEtaCoop, kBetaMulti, settings.coop_iterations);
+    return conditions_experiment(cases);
+  }
+
   // Figure `fig: navigation_ring`.
   ExperimentResult coop(const std::function<void(int, int)>& progress) {
     const Setting* s = setting("coop/ring");
@@ -599,6 +630,7 @@ ExperimentResult ExperimentRunner::run(const std::string& name, const std::funct
   if (name == "generalization") return impl_->table(progress);
   if (name == "consensus_tracking") return impl_->consensus_tracking(progress);
   if (name == "topologies") return topologies_experiment();
+  if (name == "conditions") return impl_->conditions();
   throw InvalidInput("options", "--only", "", name, "a name of experiment_names()");
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mdnpg/core/methods.hpp"
+#include "mdnpg/proofs_checks/check_result.hpp"
 #include "mdnpg/verify/experiments.hpp"
 
 namespace mdnpg::verify::experiments_internal {
@@ -95,6 +96,25 @@ extern const char* const kBandNote;
 /// The paper's three released topologies (n = 5) of the multi-task experiments.
 inline constexpr std::array<std::pair<const char*, const char*>, 3> kPaperTopologies = {
     {{"paper-ring", "ring"}, {"paper-dense", "fully connected"}, {"paper-bipartite", "bipartite"}}};
+
+/// One MDNPG-loop setting of an experiment as it runs (the `conditions` experiment,
+/// experiments_conditions.cpp): its models and W, eta, beta, B, T, the preconditioner's eps and
+/// whether the Fisher is sampled.
+struct ConditionCase {
+  std::string experiment, name;
+  const Setting* setting = nullptr;
+  double eta = 0, beta = 0;
+  int B = 1;
+  double T = 0;  ///< a double: the Corollary's T_min is ~1e12
+  double damping = 0;
+  bool sampled_fisher = true;
+};
+/// The six condition statements of one setting, in this order: eta < eta_max, beta_min(eta) <=
+/// beta, beta < 1/n, T >= T_min (Corollary), B >= ceil(T^{1/3}/n^{2/3}) (Corollary), the exact
+/// Fisher; global constants with W_omega = 0 (the most favourable finite value).
+std::vector<proofs_checks::CheckResult> condition_checks(const ConditionCase& c);
+/// The `conditions` experiment: the table of the settings and the table of their statements.
+ExperimentResult conditions_experiment(const std::vector<ConditionCase>& cases);
 
 /// W of a released topology (`paper-ring`, ...) or of a named family, with n agents.
 Eigen::SparseMatrix<double, Eigen::RowMajor> paper_w(const std::string& name, int n);

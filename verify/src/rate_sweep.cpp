@@ -86,8 +86,11 @@ void distributed_sweep(const RateStudyOptions& o, const std::vector<RateCell>& c
                        const std::vector<std::size_t>& order, const fs::path& dir, const json& fp,
                        const core::ProcessGroup& procs, const RateProgress& progress, RateStudyResult& out) {
   const auto K = static_cast<std::size_t>(procs.size()), me = static_cast<std::size_t>(procs.rank());
-  const std::size_t threads =
+  // The rounds must be the same in every process: with --threads 0 ("all cores") every process
+  // takes rank 0's core count, whatever its own machine has.
+  const std::size_t local_threads =
       o.threads > 0 ? static_cast<std::size_t>(o.threads) : std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t threads = std::stoul(procs.all_gather(std::to_string(local_threads)).front());
   const std::size_t per_round = K * threads;
   out.cells.assign(me == 0 ? cells.size() : 0, CellResult{});
   int done = 0;
@@ -119,7 +122,9 @@ void distributed_sweep(const RateStudyOptions& o, const std::vector<RateCell>& c
       for (const auto& item : json::parse(text)) {
         const auto i = item.at("index").get<std::size_t>();
         const auto file = item.at("file").get<std::string>();
-        write_file_atomically((dir / (cells[i].id() + ".json")).string(), file);
+        const auto path = (dir / (cells[i].id() + ".json")).string();
+        // A cell read back from a disk rank 0 shares is already there; one read back elsewhere is written.
+        if (!item.at("from_disk").get<bool>() || !fs::exists(path)) write_file_atomically(path, file);
         out.cells[i] = cell_from_json(json::parse(file).at("result"));
         if (item.at("from_disk").get<bool>()) ++out.cells_from_disk;
         if (item.at("invalid").get<bool>()) ++out.cells_recomputed_invalid;
@@ -135,7 +140,7 @@ RateStudyResult run_rate_study(const RateStudyOptions& o, const std::string& out
   const auto cells = enumerate_cells(o);
   const fs::path dir = fs::path(out_dir) / "cells";
   std::error_code ec;
-  fs::create_directories(dir, ec);
+  if (procs.rank() == 0) fs::create_directories(dir, ec);  // only rank 0 writes
   if (ec)
     throw InvalidInput(out_dir, "output folder", "", out_dir, "a folder that can be created (" + ec.message() + ")");
   const json fp = study_fingerprint(o);

@@ -10,7 +10,9 @@
 //   generalization      Table `tab: task`: exact V_j of each learned policy on each grid j;
 //   consensus_tracking  the consensus and tracking errors (Lemmas `errorX`, `lemma tracking`) of the
 //       MDNPG runs of multitask_* against t (no figure in the paper);
-//   topologies          rho and 1 - rho^2 (eq. `def rho`) per graph family and n, the paper's three W.
+//   topologies          rho and 1 - rho^2 (eq. `def rho`) per graph family and n, the paper's three W;
+//   conditions          the MDNPG settings above against the conditions of Theorem `main result` and
+//       Corollary `corollary` (eta_max, beta_min, 1/n, T_min, the Corollary's B, the exact Fisher).
 // Results are the pinned generic figure / table JSON documents that `mdnpg report` renders.
 #pragma once
 
