@@ -4,6 +4,8 @@
 
 namespace mdnpg::proofs_checks {
 
+std::vector<double> default_probe_scales() { return {1.0, 10.0, 100.0}; }
+
 std::vector<std::vector<double>> probe_thetas(int d, const ProbeOptions& p) {
   std::vector<std::vector<double>> out;
   std::uint64_t stream = 0;

@@ -40,38 +40,17 @@ double segment_omega_variance_max(const tabular::TabularMdp& mdp, const tabular:
   return w;
 }
 
-std::vector<CheckResult> check_lemma_2(const RunInstance& r, const PaperConstants& c, const ProbeOptions& p,
-                                       const std::vector<double>& distances, int grid, double w_seg_override) {
-  std::vector<CheckResult> out;
+std::vector<Lemma2Pair> lemma_2_pairs(const RunInstance& r, const ProbeOptions& p,
+                                      const std::vector<double>& distances) {
+  std::vector<Lemma2Pair> pairs;
   const auto& par = *r.models.parametrization;
-  const double u = std::numeric_limits<double>::epsilon() / 2;
-  const double K = c.H * (2 * c.H * c.G + c.M);
-  auto add = [&](const tabular::TabularMdp& mdp, const std::vector<double>& theta,
-                 const std::vector<double>& theta_tilde, const std::string& name) {
-    const double var = omega_variance(mdp, par, theta, theta_tilde);
-    const double d2 = std::pow(dist(theta, theta_tilde), 2);
-    const double wseg =
-        w_seg_override >= 0 ? w_seg_override : segment_omega_variance_max(mdp, par, theta, theta_tilde, grid);
-    const double tol = 8.0 * mdp.horizon() * mdp.num_states() * mdp.num_actions() * u * (1 + var);
-    const std::string w =
-        r.description + "; " + name + ", ||Delta||^2 = " + format_value(d2) + ", Var = " + format_value(var);
-    out.push_back(check_le("lemma 2",
-                           "Var(omega) <= H(2HG+M)(1 + W_seg) ||Delta||^2 (W_seg: grid max over the segment)", var,
-                           K * (1 + wseg) * d2, tol,
-                           w + ", W_seg = " + format_value(wseg) +
-                               (w_seg_override >= 0 ? " (override)" : " (grid of " + std::to_string(grid + 1) + ")")));
-    out.push_back(check_le("lemma 2", "Var(omega) <= C_omega^2 ||Delta||^2 (C_omega^2 with W_omega_path)", var,
-                           c.C_omega2 * d2, tol, w + ", C_omega^2 = " + format_value(c.C_omega2)));
-    auto eq = check_identity("lemma 2", "Var(omega) = C_omega^2 ||Delta||^2 (the paper's '=')", var, c.C_omega2 * d2,
-                             tol, w + ", C_omega^2 = " + format_value(c.C_omega2));
-    out.push_back(eq);
-  };
   const auto its = iterates(r);
   for (std::size_t t = 0; t + 1 < its.size(); ++t)
     for (Eigen::Index i = 0; i < its[t]->cols(); ++i)
-      add(r.models.mdps[static_cast<std::size_t>(i)], column(*its[t + 1], i), column(*its[t], i),
-          "path pair theta = theta_" + std::to_string(i) + "^" + std::to_string(t + 1) + ", theta~ = theta_" +
-              std::to_string(i) + "^" + std::to_string(t) + ", agent " + std::to_string(i));
+      pairs.push_back({&r.models.mdps[static_cast<std::size_t>(i)], column(*its[t + 1], i), column(*its[t], i),
+                       "path pair theta = theta_" + std::to_string(i) + "^" + std::to_string(t + 1) +
+                           ", theta~ = theta_" + std::to_string(i) + "^" + std::to_string(t) + ", agent " +
+                           std::to_string(i)});
   const auto probes = probe_thetas(par.num_params(), p);
   for (std::size_t k = 0; k < probes.size(); ++k) {
     Rng rng(derive_seed(p.seed, 9000 + k));
@@ -81,13 +60,76 @@ std::vector<CheckResult> check_lemma_2(const RunInstance& r, const PaperConstant
     for (double dd : distances) {
       auto tt = probes[k];
       for (std::size_t j = 0; j < tt.size(); ++j) tt[j] += dd * dir[j] / nd;
-      add(r.models.mdps[k % r.models.mdps.size()], probes[k], tt,
-          "random pair: theta = probe #" + std::to_string(k) + " (seed " + std::to_string(p.seed) +
-              "), theta~ = theta + " + format_value(dd) + " u (u random unit, stream " + std::to_string(9000 + k) +
-              ")");
+      pairs.push_back({&r.models.mdps[k % r.models.mdps.size()], probes[k], tt,
+                       "random pair: theta = probe #" + std::to_string(k) + " (seed " + std::to_string(p.seed) +
+                           "), theta~ = theta + " + format_value(dd) + " u (u random unit, stream " +
+                           std::to_string(9000 + k) + ")"});
     }
   }
+  return pairs;
+}
+
+namespace {
+/// Tolerance of Var(omega) = E[omega^2] - 1 from the log-space moment DP: 8 H S A u (1 + Var)
+/// (cancellation in E[omega^2] - 1).
+double lemma_2_tolerance(const tabular::TabularMdp& mdp, double var) {
+  const double u = std::numeric_limits<double>::epsilon() / 2;
+  return 8.0 * mdp.horizon() * mdp.num_states() * mdp.num_actions() * u * (1 + var);
+}
+}  // namespace
+
+std::vector<CheckResult> check_lemma_2(const RunInstance& r, const PaperConstants& c, const ProbeOptions& p,
+                                       const std::vector<double>& distances, int grid, double w_seg_override) {
+  std::vector<CheckResult> out;
+  const auto& par = *r.models.parametrization;
+  const double K = c.H * (2 * c.H * c.G + c.M);
+  for (const auto& q : lemma_2_pairs(r, p, distances)) {
+    const auto& mdp = *q.mdp;
+    const double var = omega_variance(mdp, par, q.theta, q.theta_tilde);
+    const double d2 = std::pow(dist(q.theta, q.theta_tilde), 2);
+    const double wseg =
+        w_seg_override >= 0 ? w_seg_override : segment_omega_variance_max(mdp, par, q.theta, q.theta_tilde, grid);
+    const double tol = lemma_2_tolerance(mdp, var);
+    const std::string w =
+        r.description + "; " + q.name + ", ||Delta||^2 = " + format_value(d2) + ", Var = " + format_value(var);
+    out.push_back(check_le("lemma 2",
+                           "Var(omega) <= H(2HG+M)(1 + W_seg) ||Delta||^2 (W_seg: grid max over the segment)", var,
+                           K * (1 + wseg) * d2, tol,
+                           w + ", W_seg = " + format_value(wseg) +
+                               (w_seg_override >= 0 ? " (override)" : " (grid of " + std::to_string(grid + 1) + ")")));
+    out.push_back(check_le("lemma 2", "Var(omega) <= C_omega^2 ||Delta||^2 (C_omega^2 with W_omega_path)", var,
+                           c.C_omega2 * d2, tol, w + ", C_omega^2 = " + format_value(c.C_omega2)));
+  }
   return out;
+}
+
+CheckResult lemma_2_printed_equality(const std::vector<Lemma2Pair>& pairs, const tabular::SoftmaxParametrization& par,
+                                     double C_omega2, const std::string& description) {
+  CheckResult worst;
+  double worst_score = -1;
+  int deviating = 0;
+  for (const auto& q : pairs) {
+    const double var = omega_variance(*q.mdp, par, q.theta, q.theta_tilde);
+    const double d2 = std::pow(dist(q.theta, q.theta_tilde), 2);
+    const double tol = lemma_2_tolerance(*q.mdp, var);
+    auto e =
+        check_identity("lemma 2: printed '='", "Var(omega) = C_omega^2 ||Delta||^2 (the paper's '=' read literally)",
+                       var, C_omega2 * d2, tol,
+                       description + "; " + q.name + ", ||Delta||^2 = " + format_value(d2) +
+                           ", Var = " + format_value(var) + ", C_omega^2 = " + format_value(C_omega2));
+    if (e.verdict == Verdict::Fails) ++deviating;
+    const double score = std::abs(e.lhs - e.rhs) / e.tolerance;
+    if (score > worst_score || std::isnan(score)) {
+      worst_score = score;
+      worst = e;
+    }
+  }
+  if (pairs.empty())
+    return not_applicable("lemma 2: printed '='", "Var(omega) = C_omega^2 ||Delta||^2", CheckKind::Identity,
+                          description + "; no pair to evaluate");
+  worst.witness += "; the '=' fails at " + std::to_string(deviating) + " of " + std::to_string(pairs.size()) +
+                   " pairs (one finding about the text: the derivation gives '<=', which `lemma 2` checks)";
+  return worst;
 }
 
 }  // namespace mdnpg::proofs_checks

@@ -52,6 +52,14 @@ std::vector<Statement> assumption_statements() {
           "lemma 2", "Lemma 2 (Lemma 3 of Jiang et al.), eq. variance of importance weight",
           CheckKind::PathwiseInequality,
           [](const RunInstance& r, const PaperConstants& c, const ProbeOptions& p) { return check_lemma_2(r, c, p); }),
+      on_every_run("lemma 2: printed '='",
+                   "Lemma 2 as printed: its '=' read literally (a finding about the text, counted once per run)",
+                   CheckKind::Identity,
+                   [](const RunInstance& r, const PaperConstants& c, const ProbeOptions& p) {
+                     return std::vector<CheckResult>{
+                         lemma_2_printed_equality(lemma_2_pairs(r, p, {0.01, 0.1, 1.0, 3.0}), *r.models.parametrization,
+                                                  c.C_omega2, r.description)};
+                   }),
   };
 }
 

@@ -345,17 +345,31 @@ TEST(AssumptionChecks, Lemma2LocalBoundHoldsEqualityIsNot) {
   const auto c = paper_constants(r);
   const auto res = check_lemma_2(r, c, probes());
   EXPECT_EQ(sum(res, "W_seg").violations, 0);
-  const auto eq = only(res, "'='");
-  const auto eqs = sum(res, "'='");
-  EXPECT_EQ(eqs.violations, eqs.evaluated);  // finding: "=" is not an identity anywhere
-  double max_ratio = 0, min_ratio = INFINITY;
-  for (const auto& e : eq) {
-    max_ratio = std::max(max_ratio, e.ratio);
-    min_ratio = std::min(min_ratio, e.ratio);
-  }
-  std::cout << "lemma 2: Var / (C_omega^2 ||Delta||^2) in [" << min_ratio << ", " << max_ratio << "]\n";
-  EXPECT_LT(max_ratio, 1.0);
   sum(res, "C_omega^2 with W_omega_path");
+  for (const auto& x : res) EXPECT_EQ(x.label, "lemma 2");  // the inequalities only
+  // The printed '=' is one finding, not one failure per pair.
+  const auto pairs = lemma_2_pairs(r, probes(), {0.01, 0.1, 1.0, 3.0});
+  const auto eq = lemma_2_printed_equality(pairs, *r.models.parametrization, c.C_omega2, r.description);
+  EXPECT_EQ(eq.label, "lemma 2: printed '='");
+  EXPECT_EQ(eq.verdict, Verdict::Fails);
+  const std::string all = "fails at " + std::to_string(pairs.size()) + " of " + std::to_string(pairs.size());
+  EXPECT_NE(eq.witness.find(all), std::string::npos) << eq.witness;  // "=" is an identity nowhere
+  std::cout << "lemma 2: worst Var / (C_omega^2 ||Delta||^2) = " << eq.ratio << "\n";
+  EXPECT_LT(eq.ratio, 1.0);  // Var is below C_omega^2 ||Delta||^2: '<=' is what holds
+}
+
+TEST(AssumptionChecks, Lemma2PrintedEqualityNegativeControlHoldsWhereDeltaIsZero) {
+  // At theta~ = theta both sides are 0: the literal '=' holds, so the finding is earned by the
+  // pairs where Var != C_omega^2 ||Delta||^2, not by the check.
+  const auto& r = run();
+  const auto c = paper_constants(r);
+  auto pairs = lemma_2_pairs(r, probes(), {0.01});
+  for (auto& q : pairs) q.theta_tilde = q.theta;
+  const auto eq = lemma_2_printed_equality(pairs, *r.models.parametrization, c.C_omega2, r.description);
+  EXPECT_EQ(eq.verdict, Verdict::Holds) << eq.witness;
+  EXPECT_NE(eq.witness.find("fails at 0 of"), std::string::npos) << eq.witness;
+  EXPECT_EQ(lemma_2_printed_equality({}, *r.models.parametrization, c.C_omega2, "none").verdict,
+            Verdict::NotApplicable);
 }
 
 TEST(AssumptionChecks, Lemma2NegativeControl) {
@@ -372,8 +386,9 @@ TEST(AssumptionChecks, Lemma2NegativeControl) {
 // ---------------------------------------------------------------- the registry
 TEST(AssumptionChecks, GroupIsRegisteredInOrder) {
   const auto g = assumption_statements();
-  const std::vector<std::string> labels{"assumption 6", "assumption 0", "assumption 1", "assumption 5", "assumption 3",
-                                        "assumption 4", "lemma 1 (i)",  "lemma 1 (ii)", "lemma 2"};
+  const std::vector<std::string> labels{"assumption 6", "assumption 0",        "assumption 1", "assumption 5",
+                                        "assumption 3", "assumption 4",        "lemma 1 (i)",  "lemma 1 (ii)",
+                                        "lemma 2",      "lemma 2: printed '='"};
   ASSERT_EQ(g.size(), labels.size());
   for (std::size_t k = 0; k < labels.size(); ++k) {
     EXPECT_EQ(g[k].label, labels[k]);

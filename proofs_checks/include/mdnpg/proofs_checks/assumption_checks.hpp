@@ -25,9 +25,12 @@ namespace mdnpg::proofs_checks {
 
 /// Probe parameters besides the iterates: `per_scale` random theta (entries uniform in
 /// [-scale, scale]) for each scale, from derive_seed(seed, ...).
+/// {1, 10, 100}. A function defined out of line: GCC 12 reports a false -Wdangling-pointer for a
+/// braced default member initializer copied where this struct is built inline.
+std::vector<double> default_probe_scales();
 struct ProbeOptions {
   std::uint64_t seed = 0;
-  std::vector<double> scales{1.0, 10.0, 100.0};
+  std::vector<double> scales = default_probe_scales();
   int per_scale = 3;
 };
 /// The probe thetas of `ProbeOptions` for dimension d (deterministic in the seed).
@@ -160,12 +163,28 @@ std::vector<CheckResult> check_lemma_1_ii(const RunInstance& r, double L_g, doub
 /// Var_{tau ~ p(.|theta)}(omega(.|xi_k, theta)) (a grid max, not the exact segment sup).
 double segment_omega_variance_max(const tabular::TabularMdp& mdp, const tabular::SoftmaxParametrization& par,
                                   const std::vector<double>& theta, const std::vector<double>& theta_tilde, int grid);
+/// The pairs (theta, theta~) Lemma 2 is evaluated at, with the model of each: path pairs
+/// (theta = theta_i^{t+1}, theta~ = theta_i^t, agent i's model) and random pairs at distances
+/// `distances` from probe thetas.
+struct Lemma2Pair {
+  const tabular::TabularMdp* mdp = nullptr;
+  std::vector<double> theta, theta_tilde;
+  std::string name;
+};
+std::vector<Lemma2Pair> lemma_2_pairs(const RunInstance& r, const ProbeOptions& p,
+                                      const std::vector<double>& distances);
+
 /// (a) Var <= H (2HG + M)(1 + W_seg) ||Delta||^2 (the valid local form), (b) Var <= C_omega^2
-/// ||Delta||^2 with the run's C_omega^2 (path pairs), (c) the paper's "=" as an identity (ratio
-/// reported). Path pairs (theta_i^{t+1} sampling, theta~ = theta_i^t) and random pairs at
-/// distances `distances` from probe thetas. `w_seg_override` >= 0 replaces W_seg (negative control).
+/// ||Delta||^2 with the run's C_omega^2, at every pair of lemma_2_pairs. `w_seg_override` >= 0
+/// replaces W_seg (negative control).
 std::vector<CheckResult> check_lemma_2(const RunInstance& r, const PaperConstants& c, const ProbeOptions& p,
                                        const std::vector<double>& distances = {0.01, 0.1, 1.0, 3.0}, int grid = 32,
                                        double w_seg_override = -1);
+/// `lemma 2: printed '='`: the paper's "=" read literally, Var = C_omega^2 ||Delta||^2, as ONE
+/// finding about the text (not one failure per pair): the pair farthest from equality in units
+/// of its tolerance, with the number of pairs where "=" fails in the witness. Holds when "="
+/// holds at every pair (e.g. Delta = 0 alone); NotApplicable with no pair.
+CheckResult lemma_2_printed_equality(const std::vector<Lemma2Pair>& pairs, const tabular::SoftmaxParametrization& par,
+                                     double C_omega2, const std::string& description);
 
 }  // namespace mdnpg::proofs_checks
