@@ -146,24 +146,29 @@ DeltaBracket delta_bracket(const RunInstance& r) {
   return b;
 }
 
-std::vector<CheckResult> check_v_star_bracket(const DeltaBracket& b, double value_bound, const std::string& witness) {
+std::vector<CheckResult> check_v_star_bracket(const DeltaBracket& b, double value_bound, const std::string& witness,
+                                              double dp_operations) {
+  // Both ends are DP values (chains of dp_operations roundings, dp_chain) of magnitude <= value_bound,
+  // less the same V(thetabar^0).
+  const double tol = rounding_tolerance(dp_operations + 2, value_bound);
   std::vector<CheckResult> out;
   // As Delta_lower <= Delta_upper (both >= 0 when the bracket is right: the lower bound includes
   // V(thetabar^0)), so that the ratio is meaningful for negative values.
   out.push_back(check_le(
       "assumption 0",
       "V* bracket: lower (" + b.lower_source + ") <= upper (" + b.upper_source + "), as Delta_lower <= Delta_upper",
-      b.delta_lower, b.delta_upper, -1,
+      b.delta_lower, b.delta_upper, tol,
       witness + "; V*_lower = " + format_value(b.v_star_lower) + ", V*_upper = " + format_value(b.v_star_upper) +
           ", Delta in [" + format_value(b.delta_lower) + ", " + format_value(b.delta_upper) + "]"));
   out.push_back(check_le("assumption 0", "|V*_upper| <= R (1 - gamma^H)/(1 - gamma)", std::abs(b.v_star_upper),
-                         value_bound, -1, witness + "; V*_upper = " + format_value(b.v_star_upper)));
+                         value_bound, tol, witness + "; V*_upper = " + format_value(b.v_star_upper)));
   return out;
 }
 
 std::vector<CheckResult> check_assumption_0(const RunInstance& r, const PaperConstants& c) {
   std::vector<CheckResult> out;
   const double bound = c.gamma < 1 ? c.R * (1 - std::pow(c.gamma, c.H)) / (1 - c.gamma) : c.R * c.H;
+  const double H_ops = 8;  // the bound: a pow (<= 1 ulp), a subtraction, a product and a division
   const auto& mdps = r.models.mdps;
   const auto& par = *r.models.parametrization;
   const auto its = iterates(r);
@@ -185,11 +190,13 @@ std::vector<CheckResult> check_assumption_0(const RunInstance& r, const PaperCon
       where = "thetabar^" + std::to_string(t);
     }
     out.push_back(
-        check_le("assumption 0", "|V(theta)| <= R (1 - gamma^H)/(1 - gamma) at the iterates", worst, bound, -1,
+        check_le("assumption 0", "|V(theta)| <= R (1 - gamma^H)/(1 - gamma) at the iterates", worst, bound,
+                 rounding_tolerance(dp_chain(r) + static_cast<double>(mdps.size()) + H_ops,
+                                    bound),  // mean of n DPs; the bound's H-term power
                  r.description + "; t = " + std::to_string(t) + ", max at " + where + ", R = " + format_value(c.R)));
   }
   const auto b = delta_bracket(r);
-  for (auto& x : check_v_star_bracket(b, bound, r.description)) out.push_back(std::move(x));
+  for (auto& x : check_v_star_bracket(b, bound, r.description, dp_chain(r))) out.push_back(std::move(x));
   return out;
 }
 

@@ -27,9 +27,11 @@ ScoreExtremes score_extremes(const tabular::SoftmaxPolicy<double>& policy) {
   ScoreExtremes e;
   const auto& par = policy.parametrization();
   const int S = par.num_states(), A = par.num_actions();
+  e.num_actions = A;
   std::vector<double> pi(static_cast<std::size_t>(A));
   for (int s = 0; s < S; ++s) {
     const auto m = static_cast<Eigen::Index>(par.support(s).size());
+    e.max_support = std::max(e.max_support, static_cast<int>(m));
     policy.probabilities(s, pi.data());
     std::vector<double> psi(static_cast<std::size_t>(m));
     for (int a = 0; a < A; ++a) {
@@ -60,11 +62,18 @@ ScoreExtremes score_extremes(const tabular::SoftmaxPolicy<double>& policy) {
 namespace {
 void add_pair(std::vector<CheckResult>& out, const ScoreExtremes& e, const PaperConstants& c, const std::string& where,
               const std::string& w) {
+  // ||psi||^2 from a softmax of A logits (A exps, a sum, A divisions), the m = |I(s)| score
+  // entries (A products each) squared and summed: m = 3A + 2|I| + 4 roundings on terms <= G.
+  // ||Hess log pi|| from a symmetric eigensolver on the |I| x |I| Hessian: backward stable,
+  // |error| <= p(|I|) u ||H|| with p ~ |I|^2 for the tridiagonal QR (Golub and Van Loan, 8.3),
+  // after 3A + 4 roundings of pi: m = |I|^2 + 3A + 4.
+  const double A = e.num_actions, I = e.max_support;
   out.push_back(check_le("assumption 1", "max_{s,a} ||grad log pi(a|s)||^2 <= G (" + where + ")", e.score_norm2, c.G,
-                         -1,
+                         rounding_tolerance(3 * A + 2 * I + 4, c.G),
                          w + "; at (s,a) = (" + std::to_string(e.score_state) + "," + std::to_string(e.score_action) +
                              "), G = " + format_value(c.G)));
-  out.push_back(check_le("assumption 1", "max_s ||Hess log pi(.|s)||_2 <= M (" + where + ")", e.hess_norm, c.M, -1,
+  out.push_back(check_le("assumption 1", "max_s ||Hess log pi(.|s)||_2 <= M (" + where + ")", e.hess_norm, c.M,
+                         rounding_tolerance(I * I + 3 * A + 4, c.M),
                          w + "; at s = " + std::to_string(e.hess_state) + ", M = " + format_value(c.M)));
 }
 }  // namespace

@@ -28,6 +28,9 @@ std::vector<CheckResult> check_assumption_3(const RunInstance& r, const PaperCon
   std::vector<CheckResult> out;
   const double u = std::numeric_limits<double>::epsilon() / 2, Cg2 = C_g * C_g;
   const auto n = static_cast<Eigen::Index>(r.models.mdps.size());
+  // Var = E||g||^2 - ||E g||^2 from the moment DP: chains of dp_chain roundings on terms up to
+  // E||g||^2 <= C_g^2 (Lemma 1 (ii)), the difference's cancellation included: m = 2 dp_chain + 1.
+  const double var_tol = rounding_tolerance(2 * dp_chain(r) + 1, Cg2);
   std::vector<double> path_max(static_cast<std::size_t>(n), 0.0);
   for (const auto& st : r.states) {
     double worst = -1;
@@ -49,7 +52,7 @@ std::vector<CheckResult> check_assumption_3(const RunInstance& r, const PaperCon
                                      r.description + "; t = " + std::to_string(st.t) + ", agent " + std::to_string(i)));
       }
     }
-    out.push_back(check_le("assumption 3", "path: max_i Var(g_i(.; theta_i^t)) <= nu_i^2 = C_g^2", worst, Cg2, -1,
+    out.push_back(check_le("assumption 3", "path: max_i Var(g_i(.; theta_i^t)) <= nu_i^2 = C_g^2", worst, Cg2, var_tol,
                            r.description + "; t = " + std::to_string(st.t) + ", agent " + std::to_string(wi) +
                                ", C_g^2 = " + format_value(Cg2)));
   }
@@ -77,7 +80,7 @@ std::vector<CheckResult> check_assumption_3(const RunInstance& r, const PaperCon
            format_value(path_max[static_cast<std::size_t>(i)]);
   for (std::size_t k = 0; k < probes.size(); ++k)
     out.push_back(check_le(
-        "assumption 3", "random search: max_i Var(g_i(.; theta)) <= C_g^2", per_probe[k].first, Cg2, -1,
+        "assumption 3", "random search: max_i Var(g_i(.; theta)) <= C_g^2", per_probe[k].first, Cg2, var_tol,
         r.description + "; probe theta #" + std::to_string(k) + " (seed " + std::to_string(p.seed) + "), agent " +
             std::to_string(per_probe[k].second) + ", C_g^2 = " + format_value(Cg2) + " [" + cmp + "]"));
   return out;

@@ -71,7 +71,9 @@ std::vector<CheckResult> check_assumption_5(const RunInstance& r, const PaperCon
   auto g = check_le(
       "assumption 5",
       "global: Var(omega(tau|theta~, theta)) <= W for all theta, theta~ (theta = theta~ + s dir, s = 16)", var,
-      c.W_omega_path, -1,
+      c.W_omega_path,
+      // The path entries' allowance (above): 8 H S A u (1 + Var), cancellation in E[omega^2] - 1.
+      8.0 * r.models.mdps[0].horizon() * r.models.mdps[0].num_states() * r.models.mdps[0].num_actions() * u * (1 + var),
       r.description + "; agent 0's model, theta~ = theta_0^0, dir = -phi(s, action 0) in every state; Var(s) = " + seq +
           (increasing ? " (increasing without bound: no finite W)" : " (not increasing)") +
           "; W = W_omega_path = " + format_value(c.W_omega_path));

@@ -6,12 +6,23 @@
 
 namespace mdnpg::proofs_checks {
 
+namespace {
+/// lambda_max of an exact Fisher: its entries are DP values (dp_chain roundings each, on terms up
+/// to ||F|| <= G), then a backward-stable symmetric eigensolver (|error| <= p(d) u ||F||, p ~ d^2
+/// for the tridiagonal QR, Golub and Van Loan 8.3) on blocks of at most d parameters.
+double fisher_eig_tolerance(const RunInstance& r, double G) {
+  const double d = r.models.parametrization->num_params();
+  return rounding_tolerance(dp_chain(r) + d * d + 1, G);
+}
+}  // namespace
+
 std::vector<CheckResult> check_eig_of_h(const RunInstance& r, const PaperConstants& c) {
   std::vector<CheckResult> out;
+  const double tol = fisher_eig_tolerance(r, c.G);
   for (const auto& st : r.states)
     for (Eigen::Index i = 0; i < st.exact.agent.rows(); ++i)
       out.push_back(check_le("eig of H", "lambda_max(F_i) + eps <= G, so 1/G <= eig(H_i) <= 1/mu_F",
-                             st.exact.agent(i, 1) + c.mu_F, c.G, -1,
+                             st.exact.agent(i, 1) + c.mu_F, c.G, tol,
                              r.description + "; t = " + std::to_string(st.t) + ", agent " + std::to_string(i)));
   return out;
 }
@@ -26,7 +37,7 @@ std::vector<CheckResult> check_fisher_norm_le_G(const RunInstance& r, const Pape
   for (const auto& st : r.states)
     for (Eigen::Index i = 0; i < st.exact.agent.rows(); ++i)
       out.push_back(check_le("eig of H: ||F|| <= G", "||F_i(theta_i^t)||_2 <= G (undamped exact Fisher)",
-                             st.exact.agent(i, 1), c.G, -1,
+                             st.exact.agent(i, 1), c.G, fisher_eig_tolerance(r, c.G),
                              r.description + "; t = " + std::to_string(st.t) + ", agent " + std::to_string(i)));
   return out;
 }

@@ -1,6 +1,7 @@
 #include "mdnpg/proofs_checks/check_result.hpp"
 
 #include <cmath>
+#include <stdexcept>
 #include <boost/math/distributions/students_t.hpp>
 #include <limits>
 #include <numeric>
@@ -63,7 +64,10 @@ CheckResult check_le(std::string label, std::string equation, double lhs, double
   r.lhs = lhs;
   r.rhs = rhs;
   r.slack = rhs - lhs;
-  r.tolerance = tolerance >= 0 ? tolerance : 1e-12 * std::abs(rhs) + 1e-14;
+  if (!(tolerance >= 0))
+    throw std::invalid_argument("check_le(" + r.label + "): tolerance " + std::to_string(tolerance) +
+                                " is not a derived tolerance >= 0 (rounding_tolerance)");
+  r.tolerance = tolerance;
   // Both sides at rounding level (e.g. a consensus error after mixing by J/n, whose bound is 0):
   // the statement holds trivially; ratio 0 (rather than 0/0 or tiny/0 = inf) so that a trivial
   // instance never hides the worst ratio of the informative ones.
@@ -75,9 +79,9 @@ CheckResult check_le(std::string label, std::string equation, double lhs, double
     r.witness += " (both sides at rounding level: holds trivially)";
   } else if (!(lhs <= rhs + r.tolerance))
     r.verdict = Verdict::Fails;
-  else if (lhs > 0 && rhs >= 1e3 * lhs)
+  else if (lhs > 0 && rhs >= kVacuousFactor * lhs)
     r.verdict = Verdict::Vacuous;
-  else if (r.ratio >= 1.0 - 1e-6)
+  else if (r.ratio >= kTightRatio)
     r.verdict = Verdict::Tight;
   else
     r.verdict = Verdict::Holds;
@@ -128,9 +132,9 @@ CheckResult check_mean_le(std::string label, std::string equation, const std::ve
     r.verdict = Verdict::Fails;  // the whole interval below 0
   else if (r.ci_low < -r.tolerance)
     r.verdict = Verdict::Inconclusive;  // 0 and violations both inside it
-  else if (ml > 0 && mr >= 1e3 * ml)
+  else if (ml > 0 && mr >= kVacuousFactor * ml)
     r.verdict = Verdict::Vacuous;
-  else if (r.ratio >= 1.0 - 1e-6)
+  else if (r.ratio >= kTightRatio)
     r.verdict = Verdict::Tight;
   else
     r.verdict = Verdict::Holds;

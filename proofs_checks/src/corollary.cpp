@@ -54,12 +54,13 @@ std::vector<CheckResult> check_corollary_bound(const TheoremConstants& k, const 
     const auto ch = corollary_choice(k, T);
     const double theorem = k.bound(ch.eta, ch.beta, ch.B, T);
     const double corollary = as_printed ? corollary_bound_as_printed(k, T) : corollary_bound_consistent(k, T);
-    // Both sides are sums of eight / four positive terms of a few operations each: the default
-    // [PATH] tolerance 1e-12 |rhs| covers their rounding (~20 u relative).
-    out.push_back(arithmetic(
-        check_le(label, "Theorem bound at the Corollary's choices <= Corollary bound", theorem, corollary, -1,
-                 witness + "; " + k.form + " constants, T = " + format_value(T) + " (threshold x " + format_value(f) +
-                     "), Delta<=" + format_value(k.delta) + ", nubar^2=" + format_value(k.nubar2))));
+    // Both sides are sums of at most eight positive terms of at most 12 operations each (products,
+    // quotients, pow and sqrt to within an ulp), the Corollary's choices 10 more: m = 8 (12 + 10) + 8.
+    out.push_back(arithmetic(check_le(label, "Theorem bound at the Corollary's choices <= Corollary bound", theorem,
+                                      corollary, rounding_tolerance(8 * 22 + 8, std::max(theorem, corollary)),
+                                      witness + "; " + k.form + " constants, T = " + format_value(T) +
+                                          " (threshold x " + format_value(f) + "), Delta<=" + format_value(k.delta) +
+                                          ", nubar^2=" + format_value(k.nubar2))));
   }
   return out;
 }
@@ -76,7 +77,8 @@ std::vector<CheckResult> check_steady_state_decreases_in_n(const std::string& fa
   };
   for (int n = 3; n < n_max; ++n)
     out.push_back(arithmetic(check_le(
-        "remark: steady state", "steady-state error(n+1) <= steady-state error(n)", steady(n + 1), steady(n), -1,
+        "remark: steady state", "steady-state error(n+1) <= steady-state error(n)", steady(n + 1), steady(n),
+        rounding_tolerance(3 * 8 + 2 + 6, steady(n)),  // three terms of <= 8 operations, two sums; rho(n): 6
         family + ", n = " + std::to_string(n) + " -> " + std::to_string(n + 1) + ", rho = " +
             format_value(rho_of_n(n)) + " -> " + format_value(rho_of_n(n + 1)) + ", beta = " + format_value(beta) +
             ", nubar^2 = " + format_value(nubar2) + ", kappa_F = " + format_value(kappa_F))));
@@ -86,7 +88,8 @@ std::vector<CheckResult> check_steady_state_decreases_in_n(const std::string& fa
   for (double b : {1e-1, 1e-2, 1e-3}) {
     auto rel = [&](double bb) { return (352 * bb * bb / (g * g) + 704 * bb * bb * bb / (g * g)) / (152 * bb / n_max); };
     out.push_back(arithmetic(check_le(
-        "remark: steady state", "rho-term/(1/n-term) at beta/10 <= at beta", rel(b / 10), rel(b), -1,
+        "remark: steady state", "rho-term/(1/n-term) at beta/10 <= at beta", rel(b / 10), rel(b),
+        rounding_tolerance(20, rel(b)),  // rel: 15 products and quotients, a sum, beta / 10
         family + ", n = " + std::to_string(n_max) + ", beta = " + format_value(b) + " -> " + format_value(b / 10))));
   }
   return out;
@@ -100,11 +103,12 @@ std::vector<CheckResult> check_linear_speedup_algebra(const std::vector<int>& ns
       const std::string w =
           "n = " + std::to_string(n) + ", T = " + format_value(T) + (T >= double(n) * n ? "" : " (T < n^2)");
       out.push_back(arithmetic(check_le("remark: linear speedup", "n^{2/3} T^{-4/3} <= (nT)^{-2/3} (T >= n^2)",
-                                        std::pow(n, 2.0 / 3) * std::pow(T, -4.0 / 3), base, -1, w)));
-      out.push_back(
-          arithmetic(check_le("remark: linear speedup", "n T^{-2} <= (nT)^{-2/3}", n / (T * T), base, -1, w)));
-      out.push_back(
-          arithmetic(check_le("remark: linear speedup", "(nT)^{-1} <= (nT)^{-2/3}", 1 / (n * T), base, -1, w)));
+                                        std::pow(n, 2.0 / 3) * std::pow(T, -4.0 / 3), base, rounding_tolerance(6, base),
+                                        w)));  // two pow and a product a side
+      out.push_back(arithmetic(check_le("remark: linear speedup", "n T^{-2} <= (nT)^{-2/3}", n / (T * T), base,
+                                        rounding_tolerance(6, base), w)));
+      out.push_back(arithmetic(check_le("remark: linear speedup", "(nT)^{-1} <= (nT)^{-2/3}", 1 / (n * T), base,
+                                        rounding_tolerance(6, base), w)));
       // Iteration complexity: T(eps) = eps^{-3}/n iterations give (nT)^{-2/3} = eps^2 (identity).
       const double eps = std::sqrt(base);
       out.push_back(arithmetic(check_identity(

@@ -31,8 +31,14 @@ std::vector<std::pair<std::string, double>> nubar_choices(const RunInstance& r, 
   ch.emplace_back("nubar^2 = C_g^2", c.nubar2_Cg);
   return ch;
 }
-// lhs from B12 sums of O(n d) terms of the exact moments (~1e-15 relative each): 1e-10 relative.
-double cond_tol(double lhs, double rhs) { return 1e-10 * (std::abs(lhs) + std::abs(rhs)) + 1e-14; }
+// lhs: B12 (NOTATION.md) sums n^2 d terms of the exact conditional moments, each a DP value
+// (dp_chain roundings; a mean and a trace covariance, 2 dp_chain); rhs: consensus errors of d x n
+// matrices and products of constants (n d + n + 12): m = 2 dp_chain + n^2 d + n d + n + 12 on terms up
+// to |lhs| + |rhs|.
+double cond_tol(const RunInstance& r, double lhs, double rhs) {
+  const double n = static_cast<double>(r.W.rows()), d = r.models.parametrization->num_params();
+  return rounding_tolerance(2 * dp_chain(r) + n * n * d + n * d + n + 12, std::abs(lhs) + std::abs(rhs));
+}
 }  // namespace
 
 std::vector<CheckResult> check_y3(const RunInstance& r, const PaperConstants& c) {
@@ -50,7 +56,7 @@ std::vector<CheckResult> check_y3(const RunInstance& r, const PaperConstants& c)
     for (const auto& [name, nu2] : nubar_choices(r, c, k)) {
       const double rhs = (1 + rho2) / 2 * core::consensus_error(st.y) + 8 * n * beta * beta * nu2 / (1 - rho2) +
                          24 * c.Phi2 / (1 - rho2) * step2 + 8 * beta * beta / (1 - rho2) * err2;
-      out.push_back(conditional(check_le("eq Y3", eq + ", " + name, lhs, rhs, cond_tol(lhs, rhs),
+      out.push_back(conditional(check_le("eq Y3", eq + ", " + name, lhs, rhs, cond_tol(r, lhs, rhs),
                                          at(r, st.t) + " (bounds y^{t+2} given F_t), " + name + " = " +
                                              format_general(nu2) + ", Phi^2 = " + format_general(c.Phi2))));
     }
@@ -94,7 +100,7 @@ std::vector<CheckResult> check_error_y(const RunInstance& r, const PaperConstant
                          8 * beta * beta / (1 - rho2) * err2 +
                          216 * c.Phi2 / (1 - rho2) * core::consensus_error(st.theta) +
                          144 * c.Phi2 * c.G * c.G * eta * eta / (c.mu_F * c.mu_F * (1 - rho2)) * st.d.squaredNorm();
-      out.push_back(conditional(check_le(label, eq + ", " + name, lhs, rhs, cond_tol(lhs, rhs),
+      out.push_back(conditional(check_le(label, eq + ", " + name, lhs, rhs, cond_tol(r, lhs, rhs),
                                          at(r, st.t + 1) + " (paper's t; given F_" + std::to_string(st.t) + "), " +
                                              name + " = " + format_general(nu2) + ", eta = " + format_general(eta) +
                                              " vs condition " + format_general(cond.rhs))));

@@ -43,9 +43,11 @@ std::vector<CheckResult> check_fact1(const RunInstance& r, const PaperConstants&
     choices.emplace_back("nubar^2 = C_g^2", c.nubar2_Cg);
     for (const auto& [name, nu2] : choices) {
       const double rhs = coef * step2 + 4 * n * beta * beta * nu2 + 4 * beta * beta * err2;
-      // The moment DP computes lhs as sums of O(H S A d) rounded products: 1e-10 relative is
-      // ~1e5 u, far above its rounding and far below any slack of interest.
-      const double tol = 1e-10 * (std::abs(lhs) + std::abs(rhs)) + 1e-14;
+      // lhs: the sum over n agents of a moment-DP value (dp_chain roundings each); rhs: squared norms
+      // over the n d entries and products of constants: m = dp_chain + 2 n d + n + 10.
+      const double nd = static_cast<double>(st.theta.size());
+      const double tol = rounding_tolerance(dp_chain(r) + 2 * nd + static_cast<double>(st.theta.cols()) + 10,
+                                            std::abs(lhs) + std::abs(rhs));
       out.push_back(conditional(check_le("fact 1", kEq + ", " + name, lhs, rhs, tol,
                                          at(r, st.t) + ", " + name + " = " + format_general(nu2) + ", coef = " +
                                              format_general(coef) + ", ||dtheta||^2 = " + format_general(step2))));
@@ -111,10 +113,12 @@ std::vector<CheckResult> check_fact1_gradient_lipschitz(const RunInstance& r, co
     for (Eigen::Index i = 0; i < st.theta.cols(); ++i) {
       const double lhs = (nx.exact.grad_local.col(i) - st.exact.grad_local.col(i)).norm();
       const double rhs = c.L_g * (nx.theta.col(i) - st.theta.col(i)).norm();
-      out.push_back(check_le("fact 1: gradient step with L_g",
-                             "||grad V_i(theta_i^{t+1}) - grad V_i(theta_i^t)|| <= L_g ||theta_i^{t+1} - theta_i^t||",
-                             lhs, rhs, 1e-10 * (lhs + rhs) + 1e-14,
-                             path_detail::at(r, st.t) + ", agent " + std::to_string(i)));
+      out.push_back(
+          check_le("fact 1: gradient step with L_g",
+                   "||grad V_i(theta_i^{t+1}) - grad V_i(theta_i^t)|| <= L_g ||theta_i^{t+1} - theta_i^t||", lhs, rhs,
+                   // two DP gradients (dp_chain roundings), a difference and norms over d
+                   rounding_tolerance(dp_chain(r) + 2.0 * static_cast<double>(st.theta.rows()) + 4, lhs + rhs),
+                   path_detail::at(r, st.t) + ", agent " + std::to_string(i)));
     }
   }
   return out;

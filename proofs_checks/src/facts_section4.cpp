@@ -22,8 +22,11 @@ std::vector<CheckResult> check_jensen_dbar(const RunInstance& r, double n_claime
   std::vector<CheckResult> out;
   for (const auto& st : r.states) {
     const double n = n_claimed > 0 ? n_claimed : static_cast<double>(st.d.cols());
-    out.push_back(check_le("ascent: Jensen", "||dbar^t||^2 <= ||d^t||^2/n", st.d.rowwise().mean().squaredNorm(),
-                           st.d.squaredNorm() / n, -1, where(r, st.t)));
+    // A mean over the n columns and a squared norm over d entries a side: m = n + d + 2 on terms
+    // up to ||d||^2 / n (equality when the columns coincide, n = 1 included).
+    const double rhs = st.d.squaredNorm() / n;
+    out.push_back(check_le("ascent: Jensen", "||dbar^t||^2 <= ||d^t||^2/n", st.d.rowwise().mean().squaredNorm(), rhs,
+                           rounding_tolerance(n + static_cast<double>(st.d.rows()) + 2, rhs), where(r, st.t)));
   }
   return out;
 }

@@ -69,4 +69,13 @@ PaperConstants paper_constants(const core::AgentModels& models, const Eigen::Mat
   return paper_constants(shell);
 }
 
+double dp_chain(const RunInstance& r) {
+  double m = 0;
+  for (const auto& mdp : r.models.mdps) {
+    const double S = mdp.num_states(), A = mdp.num_actions();
+    m = std::max(m, mdp.horizon() * (S * A + S + 2));
+  }
+  return m;
+}
+
 }  // namespace mdnpg::proofs_checks

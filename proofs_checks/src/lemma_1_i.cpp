@@ -74,10 +74,14 @@ std::vector<CheckResult> check_lemma_1_i(const RunInstance& r, double L, const P
   std::vector<CheckResult> out;
   const auto& par = *r.models.parametrization;
   const auto its = iterates(r);
+  // Hessian entries: the forward-mode DP of the gradient (dp_chain roundings), then a symmetric
+  // eigensolver on the d x d matrix (p(d) ~ d^2, Golub and Van Loan 8.3), terms up to L.
+  const double d = par.num_params();
+  const double hess_tol = rounding_tolerance(dp_chain(r) + d * d + 2, L);
   auto add = [&](const HessNorms& h, const std::string& w) {
-    out.push_back(check_le("lemma 1 (i)", "||Hess V(theta)||_2 <= L, V = (1/n) sum_j V_j", h.global, L, -1,
+    out.push_back(check_le("lemma 1 (i)", "||Hess V(theta)||_2 <= L, V = (1/n) sum_j V_j", h.global, L, hess_tol,
                            w + ", L = " + format_value(L)));
-    out.push_back(check_le("lemma 1 (i)", "max_j ||Hess V_j(theta)||_2 <= L", h.max_local, L, -1,
+    out.push_back(check_le("lemma 1 (i)", "max_j ||Hess V_j(theta)||_2 <= L", h.max_local, L, hess_tol,
                            w + ", max at V_" + std::to_string(h.argmax_local) + ", L = " + format_value(L)));
   };
   for (std::size_t t = 0; t < its.size(); ++t) {
@@ -112,7 +116,10 @@ std::vector<CheckResult> check_lemma_1_i(const RunInstance& r, double L, const P
       const double dg = (grads[t][static_cast<std::size_t>(i)] - grads[t2][static_cast<std::size_t>(j)]).norm();
       const double dx = (its[t]->col(i) - its[t2]->col(j)).norm();
       out.push_back(check_le("lemma 1 (i)", "||grad V(x) - grad V(x')|| <= L ||x - x'|| on pairs of iterates", dg,
-                             L * dx, -1, r.description + "; pair " + name + ", ||x - x'|| = " + format_value(dx)));
+                             L * dx,
+                             // two DP gradients, a difference and a norm over d: m = dp_chain + d + 3
+                             rounding_tolerance(dp_chain(r) + d + 3, L * dx),
+                             r.description + "; pair " + name + ", ||x - x'|| = " + format_value(dx)));
     };
     if (t + 1 < its.size())
       for (Eigen::Index i = 0; i < n; ++i)

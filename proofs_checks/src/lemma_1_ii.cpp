@@ -65,10 +65,14 @@ std::vector<CheckResult> check_lemma_1_ii(const RunInstance& r, double L_g, doub
     const double dx = dist(x, y);
     const std::string w = r.description + "; " + name + ", model " + mdp.name() + ", " +
                           std::to_string(tb.trajectories) + " trajectories, ||theta - theta~|| = " + format_value(dx);
+    // g(tau) = sum_h psi_h (G_h - b): H steps of a softmax (3A roundings), the d score entries
+    // and the discounted return (2 more each), then a norm over d: m = H (3A + d + 4) + d.
+    const double m = mdp.horizon() * (3.0 * mdp.num_actions() + par.num_params() + 4) + par.num_params();
     out.push_back(check_le("lemma 1 (ii)", "max_tau ||g(tau;theta) - g(tau;theta~)|| <= L_g ||theta - theta~||",
-                           tb.max_g_diff, L_g * dx, -1, w + ", L_g = " + format_value(L_g)));
-    out.push_back(check_le("lemma 1 (ii)", "max_tau ||g(tau;theta)|| <= C_g", tb.max_g_norm, C_g, -1,
-                           w + ", C_g = " + format_value(C_g)));
+                           tb.max_g_diff, L_g * dx, rounding_tolerance(m + 1, std::max(L_g * dx, tb.max_g_diff)),
+                           w + ", L_g = " + format_value(L_g)));
+    out.push_back(check_le("lemma 1 (ii)", "max_tau ||g(tau;theta)|| <= C_g", tb.max_g_norm, C_g,
+                           rounding_tolerance(m, C_g), w + ", C_g = " + format_value(C_g)));
   };
   const auto its = iterates(r);
   for (std::size_t t = 0; t + 1 < its.size(); ++t) {

@@ -13,8 +13,12 @@ std::vector<CheckResult> check_eq_d(const RunInstance& r, const PaperConstants& 
     const double lhs = core::consensus_error(st.d);
     const double rhs =
         c.G * c.G / (2 * c.mu_F * c.mu_F) * st.d.squaredNorm() + 2 / (c.mu_F * c.mu_F) * core::consensus_error(st.y);
+    // Consensus errors and squared norms of d x n matrices (a mean over n, a sum over the n d
+    // entries: n + n d + 1 roundings each), three of them, and products of constants: m = 3 (n + n d + 1) + 10.
+    const double n = static_cast<double>(st.d.cols()), nd = static_cast<double>(st.d.size());
     out.push_back(check_le("eq d", "||d - 1 dbar||^2 <= G^2/(2 mu_F^2) ||d||^2 + 2/mu_F^2 ||y - 1 ybar||^2", lhs, rhs,
-                           -1, r.description + "; t = " + std::to_string(st.t)));
+                           rounding_tolerance(3 * (n + nd + 1) + 10, std::max(lhs, rhs)),
+                           r.description + "; t = " + std::to_string(st.t)));
   }
   return out;
 }

@@ -16,6 +16,18 @@ const Eigen::MatrixXd& next_theta(const RunInstance& r, std::size_t k) {
 }
 }  // namespace
 
+namespace {
+/// Both sides of Lemma errorX from consensus errors of d x n matrices (a mean over n and a squared
+/// norm over the n d entries: n + n d + 1 roundings each; the mixing step before the lhs, n more),
+/// three on the right with products of constants (12 more): m = 3 (2n + n d + 1) + 12, on terms up
+/// to max(lhs, rhs) + ||theta^{t+1}||_F^2: the entries of theta^{t+1} carry their rounding into the
+/// consensus error even where its exact value is 0 (W = J/n gives rho = 0 and rhs = 0).
+double consensus_tolerance(const RunInstance& r, double scale) {
+  const double n = static_cast<double>(r.W.rows()), d = r.models.parametrization->num_params();
+  return rounding_tolerance(3 * (2 * n + n * d + 1) + 12, scale);
+}
+}  // namespace
+
 std::vector<CheckResult> check_error_x(const RunInstance& r, const PaperConstants& c) {
   std::vector<CheckResult> out;
   const double eta = r.options.step_size, rho2 = c.rho * c.rho, m2 = c.mu_F * c.mu_F;
@@ -31,7 +43,8 @@ std::vector<CheckResult> check_error_x(const RunInstance& r, const PaperConstant
     const double rhs = (1 + rho2) / 2 * core::consensus_error(st.theta) +
                        4 * eta * eta / (m2 * (1 - rho2)) * core::consensus_error(st.y) +
                        c.G * c.G * eta * eta / (m2 * (1 - rho2)) * st.d.squaredNorm();
-    out.push_back(check_le("eqErrorX", "Lemma errorX part 1", lhs, rhs, -1, w));
+    out.push_back(check_le("eqErrorX", "Lemma errorX part 1", lhs, rhs,
+                           consensus_tolerance(r, std::max(lhs, rhs) + next_theta(r, k).squaredNorm()), w));
   }
   return out;
 }
@@ -45,7 +58,8 @@ std::vector<CheckResult> check_error_x2(const RunInstance& r, const PaperConstan
     const double rhs = 2 * rho2 * core::consensus_error(st.theta) +
                        4 * eta * eta * rho2 / m2 * core::consensus_error(st.y) +
                        c.G * c.G * eta * eta * rho2 / m2 * st.d.squaredNorm();
-    out.push_back(check_le("eqErrorX2", "Lemma errorX part 2", lhs, rhs, -1,
+    out.push_back(check_le("eqErrorX2", "Lemma errorX part 2", lhs, rhs,
+                           consensus_tolerance(r, std::max(lhs, rhs) + next_theta(r, k).squaredNorm()),
                            r.description + "; t = " + std::to_string(st.t) + ", rho = " + std::to_string(c.rho)));
   }
   return out;

@@ -47,7 +47,7 @@ double bound_R(const tabular::TabularMdp& mdp) {
 CheckResult nonzero(const std::string& label, const std::string& eq, double value, double tolerance,
                     const std::string& w) {
   CheckResult r = check_le(label, eq, tolerance, value, 0.0, w);
-  // check_le reports Vacuous when value >= 1e3 tolerance: for an inequality from zero a large
+  // check_le reports Vacuous when value >= kVacuousFactor tolerance: for an inequality from zero a large
   // margin is the expected outcome, not a weak bound.
   if (r.verdict == Verdict::Vacuous || r.verdict == Verdict::Tight)
     r.verdict = value > tolerance ? Verdict::Holds : Verdict::Fails;

@@ -146,9 +146,9 @@ TEST(AssumptionChecks, Assumption0NegativeControls) {
   auto b = delta_bracket(r);
   b.v_star_lower = b.v_star_upper + 0.5;  // a lower bound above the upper one
   b.delta_lower = b.v_star_lower - b.value_at_mean0;
-  auto res = check_v_star_bracket(b, 1e9, "corrupted");
+  auto res = check_v_star_bracket(b, 1e9, "corrupted", dp_chain(r));
   EXPECT_EQ(res[0].verdict, Verdict::Fails);
-  res = check_v_star_bracket(b, 0.5 * std::abs(b.v_star_upper), "bound too small");
+  res = check_v_star_bracket(b, 0.5 * std::abs(b.v_star_upper), "bound too small", dp_chain(r));
   EXPECT_EQ(res[1].verdict, Verdict::Fails);
 }
 

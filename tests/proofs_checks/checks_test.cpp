@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <stdexcept>
 
 #include "mdnpg/proofs_checks/checks.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
@@ -90,13 +91,22 @@ namespace mdnpg::proofs_checks {
 namespace {
 
 TEST(CheckResultTest, VerdictsAndRatios) {
-  EXPECT_EQ(check_le("x", "", 0.5, 1.0, -1, "").verdict, Verdict::Holds);
-  EXPECT_EQ(check_le("x", "", 1.0, 1.0, -1, "").verdict, Verdict::Tight);
-  EXPECT_EQ(check_le("x", "", 1e-4, 1.0, -1, "").verdict, Verdict::Vacuous);
-  EXPECT_EQ(check_le("x", "", 1.1, 1.0, -1, "").verdict, Verdict::Fails);
-  EXPECT_EQ(check_le("x", "", NAN, 1.0, -1, "").verdict, Verdict::Fails);  // NaN never passes
-  const auto z = check_le("x", "", 1e-30, 0.0, -1, "");                    // both at rounding level
-  EXPECT_EQ(z.ratio, 0.0);  // trivial: reported as holding, never as the worst ratio
+  // One rounding a side on terms of size 1: rounding_tolerance(1, 1) = 2u.
+  const double tol = rounding_tolerance(1, 1.0);
+  EXPECT_EQ(tol, 2 * kUnitRoundoff);
+  EXPECT_EQ(check_le("x", "", 0.5, 1.0, tol, "").verdict, Verdict::Holds);
+  EXPECT_EQ(check_le("x", "", 1.0, 1.0, tol, "").verdict, Verdict::Tight);
+  EXPECT_EQ(check_le("x", "", kTightRatio, 1.0, tol, "").verdict, Verdict::Tight);  // the named thresholds
+  EXPECT_EQ(check_le("x", "", 0.999 * kTightRatio, 1.0, tol, "").verdict, Verdict::Holds);
+  EXPECT_EQ(check_le("x", "", 0.5 / kVacuousFactor, 1.0, tol, "").verdict, Verdict::Vacuous);
+  EXPECT_EQ(check_le("x", "", 2.0 / kVacuousFactor, 1.0, tol, "").verdict, Verdict::Holds);
+  EXPECT_EQ(check_le("x", "", 1e-4, 1.0, tol, "").verdict, Verdict::Vacuous);
+  EXPECT_EQ(check_le("x", "", 1.1, 1.0, tol, "").verdict, Verdict::Fails);
+  EXPECT_EQ(check_le("x", "", 1.0 + 4 * kUnitRoundoff, 1.0, tol, "").verdict, Verdict::Fails);  // beyond 2u
+  EXPECT_EQ(check_le("x", "", NAN, 1.0, tol, "").verdict, Verdict::Fails);                      // NaN never passes
+  EXPECT_THROW(check_le("x", "", 0.5, 1.0, -1, ""), std::invalid_argument);                     // no default tolerance
+  const auto z = check_le("x", "", 1e-30, 0.0, 1e-20, "");  // both at rounding level
+  EXPECT_EQ(z.ratio, 0.0);                                  // trivial: reported as holding, never as the worst ratio
   EXPECT_EQ(z.verdict, Verdict::Holds);
   EXPECT_EQ(check_identity("x", "", 1.0, 1.0 + 1e-16, 1e-15, "").verdict, Verdict::Holds);
   EXPECT_EQ(check_identity("x", "", 1.0, 1.0 + 1e-14, 1e-15, "").verdict, Verdict::Fails);

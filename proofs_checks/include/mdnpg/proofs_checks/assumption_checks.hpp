@@ -81,7 +81,9 @@ DeltaBracket delta_bracket(const RunInstance& r);
 /// gamma).
 std::vector<CheckResult> check_assumption_0(const RunInstance& r, const PaperConstants& c);
 /// The bracket part alone, from given numbers (so a test can corrupt one side).
-std::vector<CheckResult> check_v_star_bracket(const DeltaBracket& b, double value_bound, const std::string& witness);
+/// `dp_operations`: the rounding chain of the DP values (dp_chain of the run).
+std::vector<CheckResult> check_v_star_bracket(const DeltaBracket& b, double value_bound, const std::string& witness,
+                                              double dp_operations);
 
 // ---------------------------------------------------------------------------------------------
 // `assumption 1` (Assumption 2.3): ||grad log pi(a|s)||^2 <= G and ||Hess log pi(a|s)||_2 <= M.
@@ -90,6 +92,7 @@ struct ScoreExtremes {
   double score_norm2 = 0;  ///< max_{s,a} ||psi(s,a)||^2
   double hess_norm = 0;    ///< max_s lambda_max(Phi_s (diag pi_s - pi_s pi_s^T) Phi_s^T)
   int score_state = -1, score_action = -1, hess_state = -1;
+  int num_actions = 0, max_support = 0;  ///< A and max_s |I(s)| (the sizes behind the rounding allowance)
 };
 ScoreExtremes score_extremes(const tabular::SoftmaxPolicy<double>& policy);
 /// Per iterate t (max over agents, states, actions) and per probe theta: score <= G, Hessian <= M.

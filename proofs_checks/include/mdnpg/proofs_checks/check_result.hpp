@@ -11,10 +11,26 @@
 
 namespace mdnpg::proofs_checks {
 
+/// A bound at least this many times the quantity it bounds is reported Vacuous: three orders of
+/// magnitude, where the bound no longer tells the quantity's size.
+inline constexpr double kVacuousFactor = 1e3;
+/// A ratio lhs / rhs at or above this is reported Tight: within 1e-6 of equality, 1e10 times the
+/// unit roundoff (so not rounding) and below any slack a modelling choice leaves.
+inline constexpr double kTightRatio = 1.0 - 1e-6;
+/// u = 2^-53, the unit roundoff of IEEE double precision.
+inline constexpr double kUnitRoundoff = 0x1p-53;
+/// The rounding allowance of a comparison whose two sides each come from at most `operations`
+/// rounded operations on terms of magnitude at most `scale`: 2 m u scale, the first-order bound
+/// gamma_m = m u / (1 - m u) of a chain of m roundings (Higham, Accuracy and Stability of Numerical
+/// Algorithms, Lemma 3.1), once per side. Each call site states its m beside the call.
+inline double rounding_tolerance(double operations, double scale) {
+  return 2.0 * operations * kUnitRoundoff * std::abs(scale);
+}
+
 /// The kinds of statement.
 enum class CheckKind { Identity, PathwiseInequality, ConditionalInequality, MonteCarloInequality, Arithmetic };
-/// Holds: within tolerance with room; Tight: holds with ratio >= 1 - 1e-6 (inequalities);
-/// Vacuous: holds but the bound is >= 1e3 times the quantity; Fails: violated beyond tolerance;
+/// Holds: within tolerance with room; Tight: holds with ratio >= kTightRatio (inequalities);
+/// Vacuous: holds but the bound is >= kVacuousFactor times the quantity; Fails: violated beyond tolerance;
 /// NotApplicable: a hypothesis of the statement is false for this instance; Inconclusive ([MC]
 /// only): the 95% interval of E[rhs - lhs] contains both 0 and negative values, so the samples
 /// neither confirm nor refute the statement (more runs are needed).
@@ -44,9 +60,9 @@ struct CheckResult {
 /// (derived from the number of rounded operations m and the size `scale` of the terms).
 CheckResult check_identity(std::string label, std::string equation, double lhs, double rhs, double tolerance,
                            std::string witness);
-/// lhs <= rhs + tolerance (NOTATION.md, check kinds, PATH: tolerance = 1e-12 |rhs| + 1e-14 by default
-/// when the caller passes a negative tolerance). Verdict Tight when lhs/rhs >= 1 - 1e-6 and
-/// Vacuous when rhs >= 1e3 lhs > 0.
+/// lhs <= rhs + tolerance, the tolerance derived by the caller (rounding_tolerance; a negative one
+/// throws std::invalid_argument). Verdict Tight when lhs/rhs >= kTightRatio and Vacuous when
+/// rhs >= kVacuousFactor lhs > 0.
 /// When both sides are at rounding level (|lhs|, |rhs| <= tolerance) the result holds trivially,
 /// with ratio 0.
 CheckResult check_le(std::string label, std::string equation, double lhs, double rhs, double tolerance,
@@ -57,7 +73,7 @@ CheckResult check_le(std::string label, std::string equation, double lhs, double
 /// confidence interval [m - t s/sqrt(R), m + t s/sqrt(R)] (Boost.Math students_t, R - 1 degrees of
 /// freedom). Fails when the whole interval lies below 0, Inconclusive when it reaches below 0
 /// but not entirely (a violation is as plausible as the statement); otherwise holds, with
-/// Vacuous when mean rhs >= 1e3 mean lhs and Tight when mean lhs / mean rhs >= 1 - 1e-6. lhs,
+/// Vacuous when mean rhs >= kVacuousFactor mean lhs and Tight when mean lhs / mean rhs >= kTightRatio. lhs,
 /// rhs are the sample means; ratio = mean lhs / mean rhs. Needs R >= 2.
 CheckResult check_mean_le(std::string label, std::string equation, const std::vector<double>& lhs,
                           const std::vector<double>& rhs, std::string witness);

@@ -27,6 +27,12 @@ struct RunInstance {
 RunInstance make_run_instance(core::AgentModels models, const Eigen::MatrixXd& W, const core::MdnpgOptions& options,
                               std::vector<double> theta0, std::string description);
 
+/// The longest chain of rounded operations behind one value of the exact DPs (V_H, a gradient,
+/// Fisher or Hessian entry, a moment) of the run's models: H steps, each summing over the S A
+/// state-action pairs and at most S successors, H (S A + S + 2), the max over the models. The
+/// `m` of rounding_tolerance (check_result.hpp) for a comparison of such values.
+double dp_chain(const RunInstance& r);
+
 /// The constants of the paper for an instance (NOTATION.md B11, B14), in their global form (the
 /// paper's sup values for tabular softmax) and, where the paper's symbol is a sup over theta that
 /// no finite computation attains, its path-local value over the run's iterates.
