@@ -21,7 +21,7 @@ import subprocess
 import sys
 import tempfile
 
-from cli_harness import MDNPG, check, finish, run  # noqa: E402
+from cli_harness import MDNPG, check, files_under, finish, run  # noqa: E402
 
 MPIEXEC = sys.argv[2]
 REDUCED = "--reduced" in sys.argv[3:]
@@ -49,16 +49,6 @@ def same_run(a_json, b_json, a_csv, b_csv):
     ca = {k: v for k, v in a["config"].items() if k != "ranks"}
     cb = {k: v for k, v in b["config"].items() if k != "ranks"}
     return a["records"] == b["records"] and a["status"] == b["status"] and ca == cb and rows(a_csv) == rows(b_csv)
-
-
-def tree(d):
-    out = {}
-    for root, _, files in os.walk(d):
-        for f in files:
-            p = os.path.join(root, f)
-            with open(p, "rb") as h:
-                out[os.path.relpath(p, d)] = h.read()
-    return out
 
 
 work = tempfile.mkdtemp(prefix="mdnpg-mpi-")
@@ -147,28 +137,28 @@ try:
     rc, out_s, err = run(*rate, "--out", "rs")
     rc2, out_m, err2 = mpirun(3, *rate, "--out", "rm")
     check("rate serial and mpirun -n 3 exit 0", rc == 0 and rc2 == 0, (err + err2)[-400:])
-    check("rate over 3 processes: every file byte-identical", tree("rs") == tree("rm"),
-          sorted(set(tree("rs")) ^ set(tree("rm")))[:5])
+    check("rate over 3 processes: every file byte-identical", files_under("rs") == files_under("rm"),
+          sorted(set(files_under("rs")) ^ set(files_under("rm")))[:5])
     check("rate over 3 processes: the same stdout", out_s == out_m)
     cells = sorted(os.listdir("rm/cells"))
     for c in cells[: len(cells) // 3]:
         os.remove(os.path.join("rm/cells", c))
     rc, out_r, err = mpirun(2, *rate, "--out", "rm")
     check("rate resumed over 2 processes exits 0", rc == 0, err[-300:])
-    check("rate resumed: byte-identical", tree("rs") == tree("rm"))
+    check("rate resumed: byte-identical", files_under("rs") == files_under("rm"))
     check("rate resumed: the kept cells were read back",
           f"({len(cells) - len(cells) // 3} read back)" in out_r, out_r[:200])
     rc, _, _ = run(*rate, "--out", "ro", "--root-seed", "1")
-    check("control: two root seeds give different studies", rc == 0 and tree("rs") != tree("ro"))
+    check("control: two root seeds give different studies", rc == 0 and files_under("rs") != files_under("ro"))
 
     # The experiments over 3 processes: the same documents.
     exp = ["experiments", "--iterations", "8", "--seeds", "2", "--only", "multitask_ring"]
     rc, out_s, err = run(*exp, "--out", "es")
     rc2, out_m, err2 = mpirun(3, *exp, "--out", "em")
     check("experiments serial and mpirun -n 3 exit 0", rc == 0 and rc2 == 0, (err + err2)[-400:])
-    check("experiments over 3 processes: byte-identical", tree("es") == tree("em") and len(tree("es")) >= 2)
+    check("experiments over 3 processes: byte-identical", files_under("es") == files_under("em") and len(files_under("es")) >= 2)
     check("experiments over 3 processes: the same stdout", out_s == out_m)
 finally:
     os.chdir("/")
-    shutil.rmtree(work, ignore_errors=True)
+    shutil.rmfiles_under(work, ignore_errors=True)
 finish()

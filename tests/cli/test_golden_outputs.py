@@ -15,20 +15,14 @@ import subprocess
 import sys
 import tempfile
 
-from cli_harness import check, finish, run
+from cli_harness import check, files_under, finish, run
 
 MANIFEST = os.path.join(os.path.dirname(__file__), "..", "data", "golden", "verify-quick.sha256")
 
 
 def digests(root):
     """{relative path: sha256} of every file below root."""
-    out = {}
-    for base, _, files in os.walk(root):
-        for f in files:
-            p = os.path.join(base, f)
-            with open(p, "rb") as fh:
-                out[os.path.relpath(p, root).replace(os.sep, "/")] = hashlib.sha256(fh.read()).hexdigest()
-    return out
+    return {k: hashlib.sha256(v).hexdigest() for k, v in files_under(root).items()}
 
 
 def read_manifest(path):
