@@ -160,5 +160,5 @@ try:
     check("experiments over 3 processes: the same stdout", out_s == out_m)
 finally:
     os.chdir("/")
-    shutil.rmfiles_under(work, ignore_errors=True)
+    shutil.rmtree(work, ignore_errors=True)
 finish()
