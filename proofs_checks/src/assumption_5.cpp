@@ -37,13 +37,12 @@ double omega_variance(const tabular::TabularMdp& mdp, const tabular::SoftmaxPara
 std::vector<CheckResult> check_assumption_5(const RunInstance& r, const PaperConstants& c) {
   std::vector<CheckResult> out;
   const auto& par = *r.models.parametrization;
-  const double u = std::numeric_limits<double>::epsilon() / 2;
   const auto its = iterates(r);
   for (std::size_t t = 0; t + 1 < its.size(); ++t)
     for (Eigen::Index i = 0; i < its[t]->cols(); ++i) {
       const auto& mdp = r.models.mdps[static_cast<std::size_t>(i)];
       const double var = omega_variance(mdp, par, column(*its[t + 1], i), column(*its[t], i));
-      const double tol = 8.0 * mdp.horizon() * mdp.num_states() * mdp.num_actions() * u * (1 + var);
+      const double tol = omega_variance_tolerance(mdp, var);
       out.push_back(check_le("assumption 5", "path: Var(omega(tau|theta_i^t, theta_i^{t+1})) <= W_omega_path", var,
                              c.W_omega_path, tol,
                              r.description + "; t = " + std::to_string(t) + ", agent " + std::to_string(i) +
@@ -71,9 +70,7 @@ std::vector<CheckResult> check_assumption_5(const RunInstance& r, const PaperCon
   auto g = check_le(
       "assumption 5",
       "global: Var(omega(tau|theta~, theta)) <= W for all theta, theta~ (theta = theta~ + s dir, s = 16)", var,
-      c.W_omega_path,
-      // The path entries' allowance (above): 8 H S A u (1 + Var), cancellation in E[omega^2] - 1.
-      8.0 * r.models.mdps[0].horizon() * r.models.mdps[0].num_states() * r.models.mdps[0].num_actions() * u * (1 + var),
+      c.W_omega_path, omega_variance_tolerance(r.models.mdps[0], var),
       r.description + "; agent 0's model, theta~ = theta_0^0, dir = -phi(s, action 0) in every state; Var(s) = " + seq +
           (increasing ? " (increasing without bound: no finite W)" : " (not increasing)") +
           "; W = W_omega_path = " + format_value(c.W_omega_path));

@@ -29,6 +29,12 @@ inline std::vector<const Eigen::MatrixXd*> iterates(const RunInstance& r) {
   if (r.theta_final.size() > 0) out.push_back(&r.theta_final);
   return out;
 }
+/// The rounding allowance of Var(omega) = E[omega^2] - 1 from the log-space moment DP (omega_variance):
+/// 8 H S A u (1 + Var), the cancellation in E[omega^2] - 1 on terms up to 1 + Var.
+inline double omega_variance_tolerance(const tabular::TabularMdp& mdp, double var) {
+  return 8.0 * mdp.horizon() * mdp.num_states() * mdp.num_actions() * kUnitRoundoff * (1 + var);
+}
+
 inline double norm(const std::vector<double>& x) {
   double s = 0;
   for (double v : x) s += v * v;

@@ -69,15 +69,6 @@ std::vector<Lemma2Pair> lemma_2_pairs(const RunInstance& r, const ProbeOptions& 
   return pairs;
 }
 
-namespace {
-/// Tolerance of Var(omega) = E[omega^2] - 1 from the log-space moment DP: 8 H S A u (1 + Var)
-/// (cancellation in E[omega^2] - 1).
-double lemma_2_tolerance(const tabular::TabularMdp& mdp, double var) {
-  const double u = std::numeric_limits<double>::epsilon() / 2;
-  return 8.0 * mdp.horizon() * mdp.num_states() * mdp.num_actions() * u * (1 + var);
-}
-}  // namespace
-
 std::vector<CheckResult> check_lemma_2(const RunInstance& r, const PaperConstants& c, const ProbeOptions& p,
                                        const std::vector<double>& distances, int grid, double w_seg_override) {
   std::vector<CheckResult> out;
@@ -89,7 +80,7 @@ std::vector<CheckResult> check_lemma_2(const RunInstance& r, const PaperConstant
     const double d2 = std::pow(dist(q.theta, q.theta_tilde), 2);
     const double wseg =
         w_seg_override >= 0 ? w_seg_override : segment_omega_variance_max(mdp, par, q.theta, q.theta_tilde, grid);
-    const double tol = lemma_2_tolerance(mdp, var);
+    const double tol = omega_variance_tolerance(mdp, var);
     const std::string w =
         r.description + "; " + q.name + ", ||Delta||^2 = " + format_value(d2) + ", Var = " + format_value(var);
     out.push_back(check_le("lemma 2",
@@ -111,7 +102,7 @@ CheckResult lemma_2_printed_equality(const std::vector<Lemma2Pair>& pairs, const
   for (const auto& q : pairs) {
     const double var = omega_variance(*q.mdp, par, q.theta, q.theta_tilde);
     const double d2 = std::pow(dist(q.theta, q.theta_tilde), 2);
-    const double tol = lemma_2_tolerance(*q.mdp, var);
+    const double tol = omega_variance_tolerance(*q.mdp, var);
     auto e =
         check_identity("lemma 2: printed '='", "Var(omega) = C_omega^2 ||Delta||^2 (the paper's '=' read literally)",
                        var, C_omega2 * d2, tol,

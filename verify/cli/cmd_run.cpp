@@ -19,9 +19,6 @@ namespace mdnpg::cli {
 using json = nlohmann::json;
 namespace {
 
-/// Trace levels that write per-agent data only the agent's own process has (trajectories, exact detail).
-bool level_name_needs_every_agent(const std::string& name) { return name == "exact" || name == "full"; }
-
 core::TraceLevel trace_level(const std::string& name) {
   return name == "exact"  ? core::TraceLevel::Exact
          : name == "full" ? core::TraceLevel::Full
@@ -59,7 +56,7 @@ int run_command(const std::vector<std::string>& given_args, std::ostream& out, s
   if (procs.size() > 1 && !entry.distributes())
     throw InvalidInput("mpirun", "processes", "", std::to_string(procs.size()),
                        "1 for " + o.algorithm + " (a centralized or single-agent method has no agents to spread)");
-  if (procs.size() > 1 && !o.trace.empty() && level_name_needs_every_agent(o.trace_level))
+  if (procs.size() > 1 && !o.trace.empty() && trace_level(o.trace_level) != core::TraceLevel::Summary)
     throw InvalidInput("options", "--trace-level", "", o.trace_level,
                        "summary under mpirun (full and exact write every agent's trajectories and exact detail, "
                        "which live in the process owning the agent)");

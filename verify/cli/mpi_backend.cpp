@@ -54,54 +54,49 @@ class MpiProcesses final : public core::ProcessGroup {
     return k;
   }
   std::vector<std::string> gather(const std::string& mine) const override {
-    const int k = size(), r = rank();
     const int len = mpi_count(mine.size(), "a gathered string");
-    std::vector<int> lens(static_cast<std::size_t>(k)), displs(static_cast<std::size_t>(k));
+    std::vector<int> lens(static_cast<std::size_t>(size()));
     mpi_check(MPI_Gather(&len, 1, MPI_INT, lens.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
-    std::string all;
-    if (r == 0) {
-      std::size_t total = 0;
-      for (int q = 0; q < k; ++q) {
-        displs[static_cast<std::size_t>(q)] = mpi_count(total, "the gathered bytes");
-        total += static_cast<std::size_t>(lens[static_cast<std::size_t>(q)]);
-      }
-      all.resize(std::max<std::size_t>(total, 1));
-    }
-    mpi_check(
-        MPI_Gatherv(mine.data(), len, MPI_BYTE, all.data(), lens.data(), displs.data(), MPI_BYTE, 0, MPI_COMM_WORLD),
-        "MPI_Gatherv");
-    std::vector<std::string> out;
-    if (r == 0)
-      for (int q = 0; q < k; ++q)
-        out.push_back(all.substr(static_cast<std::size_t>(displs[static_cast<std::size_t>(q)]),
-                                 static_cast<std::size_t>(lens[static_cast<std::size_t>(q)])));
-    return out;
+    Concatenated c(rank() == 0 ? lens : std::vector<int>(lens.size(), 0));
+    mpi_check(MPI_Gatherv(mine.data(), len, MPI_BYTE, c.bytes.data(), c.lens.data(), c.displs.data(), MPI_BYTE, 0,
+                          MPI_COMM_WORLD),
+              "MPI_Gatherv");
+    return rank() == 0 ? c.split() : std::vector<std::string>{};
   }
   std::vector<std::string> all_gather(const std::string& mine) const override {
-    const int k = size();
     const int len = mpi_count(mine.size(), "a gathered string");
-    std::vector<int> lens(static_cast<std::size_t>(k)), displs(static_cast<std::size_t>(k));
+    std::vector<int> lens(static_cast<std::size_t>(size()));
     mpi_check(MPI_Allgather(&len, 1, MPI_INT, lens.data(), 1, MPI_INT, MPI_COMM_WORLD), "MPI_Allgather");
-    std::size_t total = 0;
-    for (int q = 0; q < k; ++q) {
-      displs[static_cast<std::size_t>(q)] = mpi_count(total, "the gathered bytes");
-      total += static_cast<std::size_t>(lens[static_cast<std::size_t>(q)]);
+    Concatenated c(lens);
+    mpi_check(MPI_Allgatherv(mine.data(), len, MPI_BYTE, c.bytes.data(), c.lens.data(), c.displs.data(), MPI_BYTE,
+                             MPI_COMM_WORLD),
+              "MPI_Allgatherv");
+    return c.split();
+  }
+
+ private:
+  /// The receive buffer of a gather of strings of lengths `lens` (rank order): their offsets, room
+  /// for all of them, and the split back into strings.
+  struct Concatenated {
+    std::vector<int> lens, displs;
+    std::string bytes;
+    explicit Concatenated(std::vector<int> l) : lens(std::move(l)) {
+      std::size_t total = 0;
+      for (int n : lens) {
+        displs.push_back(mpi_count(total, "the gathered bytes"));
+        total += static_cast<std::size_t>(n);
+      }
+      bytes.assign(std::max<std::size_t>(total, 1), '\0');
     }
-    std::string all(std::max<std::size_t>(total, 1), '\0');
-    mpi_check(
-        MPI_Allgatherv(mine.data(), len, MPI_BYTE, all.data(), lens.data(), displs.data(), MPI_BYTE, MPI_COMM_WORLD),
-        "MPI_Allgatherv");
-    std::vector<std::string> out;
-    for (int q = 0; q < k; ++q)
-      out.push_back(all.substr(static_cast<std::size_t>(displs[static_cast<std::size_t>(q)]),
-                               static_cast<std::size_t>(lens[static_cast<std::size_t>(q)])));
-    return out;
-  }
-  bool all(bool ok) const override {
-    int mine = ok ? 1 : 0, every = 0;
-    mpi_check(MPI_Allreduce(&mine, &every, 1, MPI_INT, MPI_LAND, MPI_COMM_WORLD), "MPI_Allreduce");
-    return every != 0;
-  }
+    std::vector<std::string> split() const {
+      std::vector<std::string> out;
+      for (std::size_t q = 0; q < lens.size(); ++q)
+        out.push_back(bytes.substr(static_cast<std::size_t>(displs[q]), static_cast<std::size_t>(lens[q])));
+      return out;
+    }
+  };
+
+ public:
 };
 
 /// Agents in contiguous blocks (core::agent_block); the mixing step by MPI_Neighbor_alltoallv on
@@ -187,6 +182,7 @@ class MpiCommunicator final : public core::Communicator {
         at += d;
       }
     X.middleCols(local_.begin, local_.size()) = core::mix_local_columns(W_rows_, in);
+    share(X);  // every column current everywhere (Communicator::mix)
   }
 
   void share(Eigen::MatrixXd& X) const override { allgather(X.data(), static_cast<std::size_t>(X.rows())); }

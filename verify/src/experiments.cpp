@@ -203,16 +203,9 @@ struct ExperimentRunner::Impl {
     } else {  // run i in process i mod K, then every outcome to every process
       std::vector<std::size_t> mine;
       for (std::size_t i = me; i < todo.size(); i += K) mine.push_back(i);
-      std::string failure;
-      try {
-        parallel_map(mine.size(), options.threads,
-                     [&](std::size_t k) { out[mine[k]] = execute(*todo[mine[k]], options.root_seed); });
-      } catch (const std::exception& e) {
-        failure = e.what();
-      }
-      if (!procs->all(failure.empty()))
-        throw std::runtime_error(failure.empty() ? "experiments: a run failed in another process"
-                                                 : "experiments: process " + std::to_string(me) + ": " + failure);
+      // A run that throws ends every process (the command's error handling, verify/cli/main.cpp).
+      parallel_map(mine.size(), options.threads,
+                   [&](std::size_t k) { out[mine[k]] = execute(*todo[mine[k]], options.root_seed); });
       std::string bytes;
       for (std::size_t i : mine) bytes += outcome_bytes(out[i]);
       const auto all = procs->all_gather(bytes);

@@ -43,7 +43,7 @@ std::vector<proofs_checks::CheckResult> condition_checks(const ConditionCase& c)
   const auto pc = proofs_checks::paper_constants(c.setting->models, Eigen::MatrixXd(c.setting->W), o);
   const auto k = proofs_checks::theorem_constants_given_W_omega(pc, 0.0);
   const int n = pc.n;
-  const double T = c.T, B_cor = std::ceil(std::cbrt(T) / std::cbrt(static_cast<double>(n) * n));
+  const double T = c.T, B_cor = proofs_checks::corollary_choice(k, T).B;
   const std::string w = c.experiment + ": " + c.name + " (n = " + std::to_string(n) +
                         ", eta = " + format_general(c.eta) + ", beta = " + format_general(c.beta) +
                         ", B = " + std::to_string(c.B) + ", T = " + format_general(c.T) +

@@ -9,7 +9,6 @@
 #include <optional>
 
 #include "mdnpg/tabular/error.hpp"
-#include <stdexcept>
 #include <thread>
 #include "mdnpg/tabular/json_input.hpp"
 #include "mdnpg/verify/files.hpp"
@@ -27,6 +26,11 @@ json cell_key(const RateCell& c) {
           {"agents", c.agents},
           {"iterations", c.iterations},
           {"seed_index", c.seed_index}};
+}
+
+/// The file of a finished cell (DIR/cells/<id>.json), as read_cell reads it back.
+json cell_file(const json& fingerprint, const RateCell& cell, const CellResult& r) {
+  return {{"code", cell_code_version()}, {"study", fingerprint}, {"cell", cell_key(cell)}, {"result", to_json(r)}};
 }
 
 /// A finished cell read back, or nullopt when absent, unreadable or of another study.
@@ -98,25 +102,17 @@ void distributed_sweep(const RateStudyOptions& o, const std::vector<RateCell>& c
     std::vector<std::size_t> mine;
     for (std::size_t p = start + me; p < std::min(order.size(), start + per_round); p += K) mine.push_back(order[p]);
     std::vector<json> finished(mine.size());
-    std::string failure;
-    try {
-      parallel_map(mine.size(), o.threads, [&](std::size_t k) {
-        const std::size_t i = mine[k];
-        const std::string path = (dir / (cells[i].id() + ".json")).string();
-        bool bad = false;
-        auto r = read_cell(path, fp, cells[i], &bad);
-        const bool from_disk = r.has_value();
-        if (!r) r = run_cell(o, cells[i]);
-        const json file = {
-            {"code", cell_code_version()}, {"study", fp}, {"cell", cell_key(cells[i])}, {"result", to_json(*r)}};
-        finished[k] = {{"index", i}, {"from_disk", from_disk}, {"invalid", bad}, {"file", file.dump(1) + "\n"}};
-      });
-    } catch (const std::exception& e) {
-      failure = e.what();
-    }
-    if (!procs.all(failure.empty()))
-      throw std::runtime_error(failure.empty() ? "rate study: a cell failed in another process"
-                                               : "rate study: process " + std::to_string(me) + ": " + failure);
+    // A cell that throws ends every process (the command's error handling, verify/cli/main.cpp).
+    parallel_map(mine.size(), o.threads, [&](std::size_t k) {
+      const std::size_t i = mine[k];
+      const std::string path = (dir / (cells[i].id() + ".json")).string();
+      bool bad = false;
+      auto r = read_cell(path, fp, cells[i], &bad);
+      const bool from_disk = r.has_value();
+      if (!r) r = run_cell(o, cells[i]);
+      const json file = cell_file(fp, cells[i], *r);
+      finished[k] = {{"index", i}, {"from_disk", from_disk}, {"invalid", bad}, {"file", file.dump(1) + "\n"}};
+    });
     const auto gathered = procs.gather(json(finished).dump());
     for (const auto& text : gathered)  // rank 0 only: every process's finished cells
       for (const auto& item : json::parse(text)) {
@@ -169,8 +165,7 @@ RateStudyResult run_rate_study(const RateStudyOptions& o, const std::string& out
         invalid[i] = bad;
         if (!r) {
           r = run_cell(o, cell);
-          const json j = {
-              {"code", cell_code_version()}, {"study", fp}, {"cell", cell_key(cell)}, {"result", to_json(*r)}};
+          const json j = cell_file(fp, cell, *r);
           write_file_atomically(path, j.dump(1) + "\n");
         }
         results[i] = *r;

@@ -241,7 +241,6 @@ RunResult detail::run_entropy_regularized_pg(const AgentModels& models, const Co
     if (ctl.exact_at(t, o.iterations)) comm.share(Gex);
     MatrixXd Theta_next = Theta;
     comm.mix(Theta_next);
-    comm.share(Theta_next);  // every process decides divergence and records alike
     Theta_next += o.step_size * G;
     res.status = first_non_finite(t, {{"g^t (gradient estimate)", &G}, {"theta^{t+1}", &Theta_next}});
     if (res.status.diverged) break;  // theta_final below is theta^t, the last finite iterate

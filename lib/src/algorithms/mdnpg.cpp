@@ -145,7 +145,6 @@ class Runner {
     comm_.share(V);
     Y = V;
     comm_.mix(Y);
-    comm_.share(Y);
     std::vector<double> omegas(static_cast<std::size_t>(n_), 1.0);
     for (int t = 0; t <= o_.iterations; ++t) {
       parallel_for(local_, o_.threads, [&](int i) {
@@ -154,7 +153,6 @@ class Runner {
       comm_.share(D);
       MatrixXd Theta_next = Theta + eta * D;
       comm_.mix(Theta_next);
-      comm_.share(Theta_next);  // every process decides divergence and records alike
       const MatrixXd omega = as_agent_row(omegas);
       res.status = first_non_finite(t, {{"v^t (gradient estimate)", &V},
                                         {"omega^t (importance weight)", &omega},
@@ -199,7 +197,6 @@ class Runner {
       comm_.share(omegas);
       Y = Y + V_next - V;
       comm_.mix(Y);
-      comm_.share(Y);
       V = V_next;
     }
     res.completed_iterations = static_cast<int>(res.records.size());

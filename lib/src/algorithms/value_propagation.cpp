@@ -166,7 +166,6 @@ ValuePropagationRun run_loop(const AgentModels& models, const Communicator& comm
       });
       comm.share(GR);
       comm.mix(Rho);
-      comm.share(Rho);  // the Adam steps below act on every column, alike in every process
       Rho += o.dual_step_size * step_dual((-dual_sign) * GR);
     }
     // Primal descent at (V^t, theta^t, rho^{t+1}).
@@ -180,10 +179,8 @@ ValuePropagationRun run_loop(const AgentModels& models, const Communicator& comm
     D = step_theta(policy_sign * GT);  // d^t: -grad_theta Lhat (SGD); negated for the broken variant
     MatrixXd V_next = V, Theta_next = Theta;
     comm.mix(V_next);
-    comm.share(V_next);
     V_next += o.value_step_size * step_value(GV);
     comm.mix(Theta_next);
-    comm.share(Theta_next);  // every process decides divergence and records alike
     Theta_next += o.policy_step_size * D;
     res.status = first_non_finite(t, {{"grad_theta Lhat (gradient estimate)", &GT},
                                       {"grad_V Lhat (gradient estimate)", &GV},

@@ -4,10 +4,10 @@
 //
 // Agents may be spread over processes (the MPI backend of `mdnpg run` under mpirun, lib/MPI.md):
 // each process computes the agents of its `local_agents()` range and keeps d x n matrices whose
-// other columns it does not own. `mix` needs and gives only the local columns; `share` makes
-// every column current everywhere (the records, which need every agent, and the divergence test,
-// which every process must decide alike). In one process both ranges are everything and `share`
-// does nothing.
+// other columns it does not own. `mix` reads only the local columns (and the neighbours' ones it
+// is sent) and leaves every column of the result current in every process; `share` does the same
+// for a matrix a per-agent step filled (the records need every agent, and every process must
+// decide divergence alike). In one process every column is local and `share` does nothing.
 #pragma once
 
 #include <Eigen/Dense>
@@ -36,7 +36,8 @@ class Communicator {
   /// The number of processes the agents are spread over.
   virtual int ranks() const { return 1; }
   /// X <- (W (x) I_d) X, i.e. column i becomes sum_j W_ij X_j, summed in ascending j
-  /// (mix_local_columns): for the local columns i, from the local columns of every process.
+  /// (mix_local_columns), from the local columns of every process; every column of the result
+  /// current in every process.
   virtual void mix(Eigen::MatrixXd& X) const = 0;
   /// Every column of X (d x n) current in every process, column i from the process owning agent i.
   virtual void share(Eigen::MatrixXd& X) const { (void)X; }

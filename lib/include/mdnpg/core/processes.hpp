@@ -18,8 +18,6 @@ class ProcessGroup {
   virtual std::vector<std::string> gather(const std::string& mine) const { return {mine}; }
   /// Every process's `mine`, in rank order, in every process.
   virtual std::vector<std::string> all_gather(const std::string& mine) const { return {mine}; }
-  /// True in every process iff `ok` in every process (so that all stop together on a failure).
-  virtual bool all(bool ok) const { return ok; }
 };
 
 /// The group of this process alone.
