@@ -5,6 +5,7 @@ mdnpg_add_library(mdnpg_tabular tabular
     src/error.cpp
     src/mdp.cpp
     src/multi_agent.cpp
+    src/factored.cpp
     src/policy.cpp
     src/exact_double.cpp
     src/exact_long_double.cpp

@@ -66,11 +66,13 @@ ModelPoint coupled_joint_softmax(const tabular::TabularMdp& joint, const std::ve
       joint.name() + ": coupled joint softmax exp(sum_j theta_[j](s,a_j) + " + format_value(c) + " [a_1 = ... = a_n])"};
 }
 
-std::vector<CheckResult> check_lemma_fim(const ModelPoint& pt, const std::vector<tabular::ParamBlock>& blocks,
-                                         const std::vector<int>& action_sizes) {
+namespace {
+/// check_lemma_fim from the point's analysis `an` (its Fisher and occupancies).
+std::vector<CheckResult> lemma_fim_of(const ModelPoint& pt, const tabular::ExactAnalysis<double>& an,
+                                      const std::vector<tabular::ParamBlock>& blocks,
+                                      const std::vector<int>& action_sizes) {
   const std::string label = "lemma: FIM";
   const auto pol = pt.policy();
-  const auto an = tabular::analyze(pt.mdp, pol, {.gradient = false, .fisher = true, .keep_state_distributions = false});
   const auto Fv = an.fisher.to_dense();
   const auto d = static_cast<Eigen::Index>(an.fisher.dim);
   const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> F(Fv.data(), d, d);
@@ -112,6 +114,86 @@ std::vector<CheckResult> check_lemma_fim(const ModelPoint& pt, const std::vector
   out.push_back(check_identity(
       label, "diagonal blocks = (1/H) E[sum_h grad log pi_j grad log pi_j^T] (eq: lemmafim), max |deviation|", dev, 0.0,
       2 * tol, pt.where));
+  return out;
+}
+
+tabular::ExactAnalysis<double> fisher_analysis(const ModelPoint& pt) {
+  return tabular::analyze(pt.mdp, pt.policy(), {.gradient = false, .fisher = true, .keep_state_distributions = false});
+}
+}  // namespace
+
+std::vector<CheckResult> check_lemma_fim(const ModelPoint& pt, const std::vector<tabular::ParamBlock>& blocks,
+                                         const std::vector<int>& action_sizes) {
+  return lemma_fim_of(pt, fisher_analysis(pt), blocks, action_sizes);
+}
+
+std::vector<CheckResult> check_lemma_fim_factored(const tabular::FactoredModel& model,
+                                                  const tabular::FactoredModel& pairs_of,
+                                                  const std::vector<double>& theta, const std::string& where) {
+  std::vector<CheckResult> out;
+  const int A = model.num_actions(), H = model.horizon();
+  const int d = model.parametrization()->num_params();
+  // Route 1: the factored Fisher, blockdiag_j F_j from the agents' own chains.
+  const tabular::SoftmaxPolicy<double> pol(model.parametrization(), theta);
+  const auto factored = tabular::analyze_agent(model, 0, pol, {false, true, false}).fisher.to_dense();
+  // Route 2: each pair chain's Fisher under the product policy (check_lemma_fim on it), its
+  // diagonal blocks folded onto the local parameters: agent i's block at pair state (s_i, s_j)
+  // summed over s_j is c_{s_i} (diag pi_i - pi_i pi_i^T) with c the pair chain's marginal
+  // occupancy of s_i, which the factored route takes from agent i's own chain.
+  double dev = 0, scale = 0;
+  std::string where_dev;
+  for (int k = 0; k < static_cast<int>(pairs_of.pairs().size()); ++k) {
+    const auto& pt = pairs_of.pairs()[static_cast<std::size_t>(k)];
+    const auto& pm = pairs_of.pair_mdp(k, false);
+    const std::string pair = "pair (" + std::to_string(pt.i) + ", " + std::to_string(pt.j) + ")";
+    const ModelPoint p{pm, pairs_of.pair_parametrization(k), tabular::pair_parameters(pairs_of, k, theta),
+                       where + ", " + pair + " chain"};
+    const auto an = fisher_analysis(p);
+    const auto per_pair = lemma_fim_of(p, an, p.param->agent_blocks(), p.param->action_sizes());
+    out.insert(out.end(), per_pair.begin(), per_pair.end());
+    // Fold: agent i's (i, i) block at pair state (s_i, s_j) summed over s_j; likewise for agent j.
+    // Position x < A of a pair state's block is agent i's action x, position A + x agent j's.
+    const int Sj = pairs_of.local(pt.j).num_states();
+    std::vector<double> folded(static_cast<std::size_t>(d) * d, 0.0);
+    for (const auto& blk : an.fisher.blocks) {
+      const int si = blk.state / Sj, sj = blk.state % Sj;
+      const auto local = [&](std::size_t x) {
+        const int a = static_cast<int>(x);
+        return a < A ? (model.state_offset(pt.i) + si) * A + a : (model.state_offset(pt.j) + sj) * A + a - A;
+      };
+      const std::size_t m = blk.index.size();
+      for (std::size_t x = 0; x < m; ++x)
+        for (std::size_t y = 0; y < m; ++y)
+          if ((x < static_cast<std::size_t>(A)) == (y < static_cast<std::size_t>(A)))  // cross blocks: lemma_fim_of
+            folded[static_cast<std::size_t>(local(x)) * d + static_cast<std::size_t>(local(y))] +=
+                blk.matrix[x * m + y];
+    }
+    for (int agent : {pt.i, pt.j}) {
+      const auto b = model.parametrization()->agent_blocks()[static_cast<std::size_t>(agent)];
+      for (int x = b.offset; x < b.offset + b.size; ++x)
+        for (int y = b.offset; y < b.offset + b.size; ++y) {
+          const std::size_t q = static_cast<std::size_t>(x) * d + y;
+          scale = std::max(scale, std::abs(factored[q]));
+          if (std::abs(folded[q] - factored[q]) > dev) {
+            dev = std::abs(folded[q] - factored[q]);
+            where_dev = "agent " + std::to_string(agent) + " from " + pair;
+          }
+        }
+    }
+  }
+  // Rounding: both routes are B5's occupancy-weighted covariances after H forward layers over rows
+  // of at most A^2 * 4 entries (pair chains) and a sum over the S_k states folded: the bound of
+  // check_lemma_fim, 8 (H (nnz + 8) + A^2) u, with nnz the largest pair chain's entries.
+  double nnz = 0;
+  for (int k = 0; k < static_cast<int>(pairs_of.pairs().size()); ++k)
+    nnz = std::max(nnz, static_cast<double>(pairs_of.pair_mdp(k, false).num_entries()));
+  const double tol = 8.0 * (H * (nnz + 8) + A * A) * tol::kUnitRoundoff;
+  out.push_back(check_identity(
+      "lemma: FIM",
+      "factored F = blockdiag_j F_j (own chains) against the pair chains' folded diagonal "
+      "blocks, max |deviation|",
+      dev, 0.0, tol,
+      where + (where_dev.empty() ? "" : "; largest at " + where_dev) + "; max |entry of F| = " + format_value(scale)));
   return out;
 }
 

@@ -41,6 +41,18 @@ ModelPoint tiny_coop(std::uint64_t seed) {
           "tiny coop-nav(1x2, n=2, H=2, seed=" + std::to_string(c.seed) + ") agent 0, product policy, theta ~ N(0,I)"};
 }
 
+/// The paper-size cooperative navigation (n = 5 agents, 3x3 grid, H = 20, random starts, per-pair
+/// collisions; tabular/factored.hpp): exact without its joint space (9^5 cells x 5^5 actions).
+tabular::FactoredModel paper_coop_factored(std::uint64_t seed) {
+  tabular::CoopNavOptions c;
+  c.rows = c.cols = 3;
+  c.num_agents = 5;
+  c.start_uniform = true;
+  c.collision = tabular::Collision::PerPair;
+  c.seed = derive_seed(seed, 7702);
+  return tabular::cooperative_navigation_factored(c);
+}
+
 using detail::append;
 
 }  // namespace
@@ -108,6 +120,12 @@ std::vector<Statement> model_statements() {
              pts.insert(pts.end(), p.begin(), p.end());
            }
          for (const auto& p : pts) append(all, check_lemma_fim(p, p.param->agent_blocks(), p.param->action_sizes()));
+         // The paper's n = 5 cooperative navigation, local-observation product policy, theta ~ N(0, I).
+         const auto f = paper_coop_factored(ctx.seed);
+         Rng rng(derive_seed(ctx.seed, 7703));
+         std::vector<double> th(static_cast<std::size_t>(f.parametrization()->num_params()));
+         for (auto& x : th) x = rng.normal();
+         append(all, check_lemma_fim_factored(f, f, th, f.name() + ", theta ~ N(0,I)"));
          return all;
        }},
       {"eq: gt", "Section 2.1.1, eq. gt and the dynamic average consensus after it", CheckKind::Identity,

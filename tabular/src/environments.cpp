@@ -173,18 +173,13 @@ MultiTaskModel gridworld_multitask(RewardScale scale, double gamma, int horizon)
   return MultiTaskModel(std::move(tasks), "gridworld-multitask");
 }
 
-CollaborativeModel cooperative_navigation(const CoopNavOptions& o) {
-  const std::string src = "coop-nav";
+namespace {
+/// The validated landmarks of a cooperative-navigation task (drawn from the seed unless given).
+std::vector<int> coop_nav_landmarks(const CoopNavOptions& o, const std::string& src) {
   if (o.rows < 1 || o.cols < 1)
     throw InvalidInput(src, "rows x cols", "", std::to_string(o.rows) + "x" + std::to_string(o.cols), ">= 1 each");
   const int cells = o.rows * o.cols, n = o.num_agents;
   if (n < 1 || n > cells) throw InvalidInput(src, "num_agents", "", std::to_string(n), "1 <= n <= cells");
-  long long S_ll = 1;
-  for (int i = 0; i < n; ++i) S_ll *= cells;
-  long long A_ll = 1;
-  for (int i = 0; i < n; ++i) A_ll *= 5;
-  if (S_ll * A_ll > 20'000'000)
-    throw InvalidInput(src, "cells^n * 5^n", "", std::to_string(S_ll * A_ll), "<= 2e7 state-action pairs");
   if (!(o.slip >= 0.0 && o.slip <= 1.0)) throw InvalidInput(src, "slip", "", format_value(o.slip), "in [0, 1]");
   std::vector<int> lm = o.landmarks;
   if (lm.empty()) {
@@ -200,9 +195,41 @@ CollaborativeModel cooperative_navigation(const CoopNavOptions& o) {
     if (lm[i] < 0 || lm[i] >= cells)
       throw InvalidInput(src, "landmarks", format_index({static_cast<long long>(i)}), std::to_string(lm[i]),
                          "a cell index");
-  const int S = static_cast<int>(S_ll), A = static_cast<int>(A_ll);
+  return lm;
+}
+
+/// The collision penalty of one agent that shares its cell with `others` agents.
+double collision_penalty(const CoopNavOptions& o, int others) {
+  if (others == 0) return 0.0;
+  return o.collision == Collision::AnyOther ? 0.5 : 0.5 * others / std::max(o.num_agents - 1, 1);
+}
+
+/// The cell reached from cell c by move a (0 stay, 1 up, 2 down, 3 left, 4 right; off-grid stays).
+int coop_nav_move(const CoopNavOptions& o, int c, int a) {
+  static constexpr int dr[5] = {0, -1, 1, 0, 0}, dc[5] = {0, 0, 0, -1, 1};
+  const int r = c / o.cols, cc = c % o.cols;
+  return std::clamp(r + dr[a], 0, o.rows - 1) * o.cols + std::clamp(cc + dc[a], 0, o.cols - 1);
+}
+
+/// The distance term of an agent arriving at cell c with landmark lm: -0.5 dist / max_dist.
+double coop_nav_distance_term(const CoopNavOptions& o, int c, int lm) {
   const double max_dist = std::hypot(double(o.rows - 1), double(o.cols - 1));
-  const int dr[5] = {0, -1, 1, 0, 0}, dc[5] = {0, 0, 0, -1, 1};
+  const double dist = std::hypot(double(c / o.cols - lm / o.cols), double(c % o.cols - lm % o.cols));
+  return -0.5 * (max_dist > 0 ? dist / max_dist : 0.0);
+}
+}  // namespace
+
+CollaborativeModel cooperative_navigation(const CoopNavOptions& o) {
+  const std::string src = "coop-nav";
+  const std::vector<int> lm = coop_nav_landmarks(o, src);
+  const int cells = o.rows * o.cols, n = o.num_agents;
+  long long S_ll = 1;
+  for (int i = 0; i < n; ++i) S_ll *= cells;
+  long long A_ll = 1;
+  for (int i = 0; i < n; ++i) A_ll *= 5;
+  if (S_ll * A_ll > 20'000'000)
+    throw InvalidInput(src, "cells^n * 5^n", "", std::to_string(S_ll * A_ll), "<= 2e7 state-action pairs");
+  const int S = static_cast<int>(S_ll), A = static_cast<int>(A_ll);
   const auto decode = [&](int code, int base, int len) {
     std::vector<int> v(uz(len));
     for (int i = len - 1; i >= 0; --i) {
@@ -210,10 +237,6 @@ CollaborativeModel cooperative_navigation(const CoopNavOptions& o) {
       code /= base;
     }
     return v;
-  };
-  const auto move = [&](int c, int a) {
-    const int r = c / o.cols, cc = c % o.cols;
-    return std::clamp(r + dr[a], 0, o.rows - 1) * o.cols + std::clamp(cc + dc[a], 0, o.cols - 1);
   };
   MdpBuilder b(S, A, src);
   std::vector<std::vector<double>> rewards(uz(n));
@@ -232,7 +255,7 @@ CollaborativeModel cooperative_navigation(const CoopNavOptions& o) {
         for (int i = 0; i < n; ++i) {
           const bool slipped = (mask >> i) & 1;
           p *= slipped ? o.slip : 1.0 - o.slip;
-          code = code * cells + move(pos[uz(i)], slipped ? 0 : act[uz(i)]);
+          code = code * cells + coop_nav_move(o, pos[uz(i)], slipped ? 0 : act[uz(i)]);
         }
         if (p == 0.0) continue;
         outcomes.emplace_back(code, p);
@@ -246,15 +269,16 @@ CollaborativeModel cooperative_navigation(const CoopNavOptions& o) {
           outcomes[w++] = outcomes[k];
       }
       outcomes.resize(w);
+      // A merged probability is a sum of at most 2^n products: it can exceed 1 by rounding (2^n u at
+      // most) when every slip pattern leads to one joint cell (all agents staying); the exact value is 1.
+      for (auto& oc : outcomes) oc.second = std::min(oc.second, 1.0);
       for (const auto& [next, p] : outcomes) {
         const auto np = decode(next, cells, n);
         for (int i = 0; i < n; ++i) {
           const int c = np[uz(i)];
-          const double dist =
-              std::hypot(double(c / o.cols - lm[uz(i)] / o.cols), double(c % o.cols - lm[uz(i)] % o.cols));
-          bool collide = false;
-          for (int j = 0; j < n; ++j) collide |= (j != i && np[uz(j)] == c);
-          rewards[uz(i)].push_back(-0.5 * (max_dist > 0 ? dist / max_dist : 0.0) - (collide ? 0.5 : 0.0));
+          int others = 0;
+          for (int j = 0; j < n; ++j) others += (j != i && np[uz(j)] == c) ? 1 : 0;
+          rewards[uz(i)].push_back(coop_nav_distance_term(o, c, lm[uz(i)]) - collision_penalty(o, others));
         }
         b.add(s, a, next, p, 0.0);
       }
@@ -272,6 +296,53 @@ CollaborativeModel cooperative_navigation(const CoopNavOptions& o) {
   return CollaborativeModel(
       joint, std::vector<int>(uz(n), 5), std::move(rewards),
       "coop-nav(" + std::to_string(o.rows) + "x" + std::to_string(o.cols) + ",n=" + std::to_string(n) + ")");
+}
+
+FactoredModel cooperative_navigation_factored(const CoopNavOptions& o) {
+  const std::string src = "coop-nav-factored";
+  const std::vector<int> lm = coop_nav_landmarks(o, src);
+  const int cells = o.rows * o.cols, n = o.num_agents;
+  if (o.collision == Collision::AnyOther && n >= 3)
+    throw InvalidInput(src, "collision", "", "any-other",
+                       "per-pair for n >= 3 (a collision with any other agent is not a sum of pairwise terms)");
+  // Agent 0's chain (rewards 0); each agent's chain shares its dynamics, with its own u_i and rho0.
+  MdpBuilder b(cells, 5, src);
+  for (int c = 0; c < cells; ++c)
+    for (int a = 0; a < 5; ++a) {
+      const int to = coop_nav_move(o, c, a);
+      if (to == c) {
+        b.add(c, a, c, 1.0, 0.0);
+      } else {
+        b.add(c, a, std::min(c, to), c < to ? o.slip : 1.0 - o.slip, 0.0);
+        b.add(c, a, std::max(c, to), c < to ? 1.0 - o.slip : o.slip, 0.0);
+      }
+    }
+  std::vector<double> rho_uniform(uz(cells), 1.0 / cells);
+  const TabularMdp grid = b.initial_distribution(rho_uniform).gamma(o.gamma).horizon(o.horizon).name(src).build();
+  std::vector<TabularMdp> local;
+  for (int i = 0; i < n; ++i) {
+    std::vector<double> u(uz(grid.num_entries()));
+    for (std::int64_t e = 0; e < grid.num_entries(); ++e)
+      u[uz(e)] = coop_nav_distance_term(o, grid.next_state(e), lm[uz(i)]);
+    std::vector<double> rho0 = rho_uniform;
+    if (!o.start_uniform) {
+      rho0.assign(uz(cells), 0.0);
+      rho0[uz(i)] = 1.0;
+    }
+    local.push_back(grid.with_rewards(std::move(u), src + " agent " + std::to_string(i), src)
+                        .with_initial_distribution(std::move(rho0), src));
+  }
+  std::vector<PairTerm> pairs;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      PairTerm pt{i, j, std::vector<double>(uz(cells) * uz(cells), 0.0), {}};
+      for (int c = 0; c < cells; ++c) pt.reward_i[uz(c) * uz(cells) + uz(c)] = -collision_penalty(o, 1);
+      pt.reward_j = pt.reward_i;
+      pairs.push_back(std::move(pt));
+    }
+  return FactoredModel(
+      std::move(local), std::move(pairs),
+      "coop-nav-factored(" + std::to_string(o.rows) + "x" + std::to_string(o.cols) + ",n=" + std::to_string(n) + ")");
 }
 
 TabularMdp mountain_car(const MountainCarOptions& o) {

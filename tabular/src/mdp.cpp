@@ -9,6 +9,26 @@
 #include "mdnpg/tabular/tolerance.hpp"
 
 namespace mdnpg::tabular {
+namespace {
+/// rho0 of an MDP with S states: S entries, each a probability, summing to 1 within
+/// tol::probability_sum(S) (InvalidInput naming `source`, the field, the index and the value).
+void validate_initial_distribution(const std::string& source, const std::vector<double>& rho0, int S) {
+  if (rho0.size() != static_cast<std::size_t>(S))
+    throw InvalidInput(source, "initial_distribution", "", "size " + std::to_string(rho0.size()),
+                       "size num_states = " + std::to_string(S));
+  double rs = 0.0;
+  for (std::size_t s = 0; s < rho0.size(); ++s) {
+    if (!std::isfinite(rho0[s]) || rho0[s] < 0.0 || rho0[s] > 1.0)
+      throw InvalidInput(source, "initial_distribution", format_index({static_cast<long long>(s)}),
+                         format_value(rho0[s]), "a probability: finite and in [0, 1]");
+    rs += rho0[s];
+  }
+  const double tol0 = tol::probability_sum(rho0.size());
+  if (!(std::abs(rs - 1.0) <= tol0))
+    throw InvalidInput(source, "initial_distribution", " sum", format_value(rs),
+                       "sum_s rho0(s) = 1 within " + format_value(tol0));
+}
+}  // namespace
 
 double TabularMdp::expected_reward(int s, int a) const {
   double r = 0.0;
@@ -76,6 +96,13 @@ TabularMdp TabularMdp::with_rewards(std::vector<double> entry_rewards, std::stri
   TabularMdp m = *this;
   m.reward_ = std::make_shared<const std::vector<double>>(std::move(entry_rewards));
   m.name_ = std::move(name);
+  return m;
+}
+
+TabularMdp TabularMdp::with_initial_distribution(std::vector<double> rho0, const std::string& source) const {
+  validate_initial_distribution(source, rho0, dyn_->num_states);
+  TabularMdp m = *this;
+  m.rho0_ = std::move(rho0);
   return m;
 }
 
@@ -201,20 +228,7 @@ TabularMdp MdpBuilder::build() const {
     dyn->offset[r + 1] += dyn->offset[r];
   }
   if (!has_rho0_) throw InvalidInput(source_, "initial_distribution", "", "missing", "required");
-  if (rho0_.size() != static_cast<std::size_t>(S_))
-    throw InvalidInput(source_, "initial_distribution", "", "size " + std::to_string(rho0_.size()),
-                       "size num_states = " + std::to_string(S_));
-  double rs = 0.0;
-  for (std::size_t s = 0; s < rho0_.size(); ++s) {
-    if (!std::isfinite(rho0_[s]) || rho0_[s] < 0.0 || rho0_[s] > 1.0)
-      throw InvalidInput(source_, "initial_distribution", format_index({static_cast<long long>(s)}),
-                         format_value(rho0_[s]), "a probability: finite and in [0, 1]");
-    rs += rho0_[s];
-  }
-  const double tol0 = tol::probability_sum(rho0_.size());
-  if (!(std::abs(rs - 1.0) <= tol0))
-    throw InvalidInput(source_, "initial_distribution", " sum", format_value(rs),
-                       "sum_s rho0(s) = 1 within " + format_value(tol0));
+  validate_initial_distribution(source_, rho0_, S_);
   if (!(gamma_ >= 0.0 && gamma_ <= 1.0))
     throw InvalidInput(source_, "gamma", "", gamma_ == -1.0 ? "missing" : format_value(gamma_), "0 <= gamma <= 1");
   if (horizon_ < 1)

@@ -110,9 +110,37 @@ std::shared_ptr<const SoftmaxParametrization> SoftmaxParametrization::log_linear
   return p;
 }
 
+std::shared_ptr<const SoftmaxParametrization> SoftmaxParametrization::local_product(
+    const std::vector<int>& local_states, int num_actions) {
+  if (local_states.empty()) throw InvalidInput("policy", "local_states", "", "empty", "at least one agent");
+  long long total = 0;
+  for (std::size_t j = 0; j < local_states.size(); ++j) {
+    if (local_states[j] < 1)
+      throw InvalidInput("policy", "local_states", format_index({static_cast<long long>(j)}),
+                         std::to_string(local_states[j]), ">= 1");
+    total += local_states[j];
+  }
+  if (total * num_actions > (1LL << 30))
+    throw InvalidInput("policy", "local_states", "", std::to_string(total) + " local states", "sum_j S_j * A <= 2^30");
+  auto base = tabular(static_cast<int>(total), num_actions);
+  auto p = std::make_shared<SoftmaxParametrization>(*base);
+  p->blocks_.clear();
+  int off = 0;
+  for (int Sj : local_states) {
+    p->blocks_.push_back({off * num_actions, Sj * num_actions});
+    off += Sj;
+  }
+  p->action_sizes_.assign(local_states.size(), num_actions);
+  p->local_product_ = true;
+  return p;
+}
+
 std::string SoftmaxParametrization::describe() const {
   switch (kind_) {
     case PolicyKind::TabularSoftmax:
+      if (local_product_)
+        return "local-observation product softmax (n=" + std::to_string(blocks_.size()) +
+               " agents, sum_j S_j=" + std::to_string(S_) + ", A=" + std::to_string(A_) + ")";
       return "tabular softmax (S=" + std::to_string(S_) + ", A=" + std::to_string(A_) + ")";
     case PolicyKind::ProductSoftmax: {
       std::string s = "product softmax (S=" + std::to_string(S_) + ", A_j=";

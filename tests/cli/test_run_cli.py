@@ -146,4 +146,22 @@ for args, what in [(["--exact-every", "-1"], "--exact-every -1"),
     check(f"exit 2: {what}", rc == 2 and "--exact-every" in err and not os.path.exists(os.path.join(tmp, "x.trace")),
           f"rc={rc} err={err[:200]}")
 
+# The factored cooperative navigation (tabular/factored.hpp): the paper's n = 5, exact records,
+# reproducible over thread counts; methods outside the MDNPG loop and the exact detail are refused.
+fa, fb = os.path.join(tmp, "fa.json"), os.path.join(tmp, "fb.json")
+rc1, _, e1 = run("run", "--env", "coop-nav-factored", "--iterations", "4", "--json", fa)
+rc2, _, e2 = run("run", "--env", "coop-nav-factored", "--iterations", "4", "--json", fb, "--threads", "2")
+check("coop-nav-factored runs (5 agents)", rc1 == rc2 == 0, e1 + e2)
+if rc1 == rc2 == 0:
+    da, db = json.loads(read(fa)), json.loads(read(fb))
+    check("coop-nav-factored: 1 vs 2 threads give identical records", da["records"] == db["records"])
+    check("coop-nav-factored: exact V recorded at every t", all(r["value_at_mean"] is not None for r in da["records"]))
+rc, out, err = run("run", "--env", "coop-nav-factored", "--iterations", "2", "--rewards", "unit")
+check("exit 2: --rewards with coop-nav-factored", rc == 2 and "--rewards" in err, f"rc={rc} err={err[:200]}")
+for args, what in [(["--algorithm", "entropy-pg"], "entropy-pg on a factored model"),
+                   (["--trace", os.path.join(tmp, "f.trace"), "--trace-level", "exact"], "exact detail of a factored model")]:
+    rc, out, err = run("run", "--env", "coop-nav-factored", "--iterations", "2", *args)
+    check(f"exit 2: {what}", rc == 2 and "factored" in err and not os.path.exists(os.path.join(tmp, "f.trace")),
+          f"rc={rc} err={err[:200]}")
+
 finish()

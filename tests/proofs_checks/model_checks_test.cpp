@@ -239,6 +239,35 @@ TEST(ModelChecksTest, LemmaFimBlockDiagonalForTheProductPolicyOnly) {
   EXPECT_EQ(summarize(check_lemma_fim(q0, p.param->agent_blocks(), cm.action_sizes())).violations, 0);
 }
 
+TEST(ModelChecksTest, LemmaFimOnTheFactoredPaperSizeModel) {
+  // n = 5 agents on a 3x3 grid (the `lemma: FIM` evaluations of the suite): every pair chain's
+  // product policy is block diagonal, and the factored Fisher equals the pair chains' folded
+  // diagonal blocks. 10 pairs x 2 + 1 evaluations.
+  tabular::CoopNavOptions c;
+  c.rows = c.cols = 3;
+  c.num_agents = 5;
+  c.horizon = 8;
+  c.start_uniform = true;
+  c.collision = tabular::Collision::PerPair;
+  const auto f = tabular::cooperative_navigation_factored(c);
+  Rng rng(31);
+  std::vector<double> th(static_cast<std::size_t>(f.parametrization()->num_params()));
+  for (auto& x : th) x = rng.normal();
+  const auto res = check_lemma_fim_factored(f, f, th, "test");
+  const auto all = summarize(res);
+  EXPECT_EQ(all.evaluated, 21);
+  EXPECT_EQ(all.violations, 0) << all.worst.witness;
+  // Negative control: pair chains of another slip have other marginal occupancies, so the folded
+  // diagonal blocks leave the factored ones (the block-diagonal evaluations still hold).
+  auto other = c;
+  other.slip = 0.3;
+  const auto g = tabular::cooperative_navigation_factored(other);
+  const auto bad = check_lemma_fim_factored(f, g, th, "test");
+  EXPECT_EQ(summary_of(bad, "factored F = blockdiag_j F_j").violations, 1);
+  EXPECT_GT(summary_of(bad, "factored F = blockdiag_j F_j").worst.lhs, 1e-4);
+  EXPECT_EQ(summary_of(bad, "F_i(theta_i) is block diagonal").violations, 0);
+}
+
 TEST(ModelChecksTest, GradientTrackingAverageConsensusNeedsColumnStochasticW) {
   core::AgentModels m;
   for (const auto& p : tiny_points(kSeed, 3)) m.mdps.push_back(p.mdp);

@@ -42,7 +42,7 @@ int run_command(const std::vector<std::string>& given_args, std::ostream& out, s
   if (!app.count("--momentum") && (o.env == "gridworld" || o.env == "gridworld-unit"))
     o.method["momentum"] = 0.6;  // fig. singleagent1
   const auto models = build_models(app, o);
-  const RunGraph g = build_graph(app, o, static_cast<int>(models.mdps.size()));
+  const RunGraph g = build_graph(app, o, models.num_agents());
   const int n = static_cast<int>(g.W.rows());
   const auto method = configure_run(app, o, entry);  // every option the method uses, validated once
   if (!entry.exact_detail && o.trace_level == "exact")
@@ -60,7 +60,7 @@ int run_command(const std::vector<std::string>& given_args, std::ostream& out, s
     throw InvalidInput("options", "--trace-level", "", o.trace_level,
                        "summary under mpirun (full and exact write every agent's trajectories and exact detail, "
                        "which live in the process owning the agent)");
-  const json cfg = run_config(o, g, models.mdps[0].horizon(), output_index, procs.size());
+  const json cfg = run_config(o, g, models.horizon(), output_index, procs.size());
   const auto comm_ptr = make_communicator(g.W);
   const core::Communicator& comm = *comm_ptr;
   core::RunControl ctl;
@@ -78,7 +78,7 @@ int run_command(const std::vector<std::string>& given_args, std::ostream& out, s
   const auto level = trace_level(o.trace_level);
   const auto make_trace = [&] {
     return std::make_unique<core::TraceWriter>(o.trace, cfg, level, models.parametrization->num_params(), n,
-                                               models.mdps[0].horizon(), o.common.batch_size);
+                                               models.horizon(), o.common.batch_size);
   };
   std::unique_ptr<core::TraceWriter> trace;
   ctl.exact_detail = !o.trace.empty() && level == core::TraceLevel::Exact;

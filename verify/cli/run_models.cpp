@@ -71,6 +71,20 @@ core::AgentModels build_models(const CLI::App& app, RunOptions& o) {
                        "only with --env gridworld-multitask (use gridworld-unit for n = 1)");
   if (horizon_given && o.horizon < 1)
     throw InvalidInput("options", "--horizon", "", std::to_string(o.horizon), "horizon >= 1");
+  if (o.env == "coop-nav-factored") {
+    // The paper's cooperative navigation with local observations (tabular/factored.hpp): exact at
+    // n = 5 and beyond without the joint space; per-pair collisions, random starts.
+    tabular::CoopNavOptions c;
+    c.num_agents = o.agents;
+    c.seed = o.common.seed;
+    c.rows = o.coop_rows;
+    c.cols = o.coop_cols;
+    c.start_uniform = true;
+    c.collision = tabular::Collision::PerPair;
+    if (horizon_given) c.horizon = o.horizon;
+    return core::AgentModels::of(
+        std::make_shared<const tabular::FactoredModel>(tabular::cooperative_navigation_factored(c)));
+  }
   if (o.env == "gridworld" || o.env == "gridworld-unit") {
     if (o.agents != 1)
       throw InvalidInput("options", "--agents", "", std::to_string(o.agents), "1 for the single-agent gridworld");
@@ -106,7 +120,8 @@ core::AgentModels build_models(const CLI::App& app, RunOptions& o) {
   } else {
     throw InvalidInput(
         "options", "--env", "", printable(o.env),
-        "one of gridworld (n = 1), gridworld-unit (n = 1), gridworld-multitask, garnet-multitask, coop-nav");
+        "one of gridworld (n = 1), gridworld-unit (n = 1), gridworld-multitask, garnet-multitask, coop-nav, "
+        "coop-nav-factored");
   }
   if (horizon_given)
     for (auto& x : m.mdps) x = x.with_horizon(o.horizon);

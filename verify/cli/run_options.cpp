@@ -65,7 +65,8 @@ std::string algorithms_help() {
 
 void add_run_options(CLI::App& app, RunOptions& o) {
   app.add_option("--env", o.env,
-                 "gridworld-multitask (default, 5 agents), garnet-multitask, coop-nav, gridworld, gridworld-unit");
+                 "gridworld-multitask (default, 5 agents), garnet-multitask, coop-nav, coop-nav-factored (local "
+                 "observations, exact by the factored calculus, 5 agents), gridworld, gridworld-unit");
   app.add_option("--rewards", o.rewards, "gridworld rewards: paper (raw) or unit (scaled into [-1, 1])")
       ->check(CLI::IsMember({"paper", "unit"}));
   app.add_option("--algorithm", o.algorithm,
@@ -73,7 +74,8 @@ void add_run_options(CLI::App& app, RunOptions& o) {
   app.add_option("--topology", o.topology, "communication graph (mdnpg graph --help lists them); default ring");
   app.add_option("--weights", o.weights, "weight scheme (default uniform, the paper's ring W = (I + A)/3)");
   app.add_option("--agents", o.agents,
-                 "number of agents n (default: 5 for the multi-task models, 3 for coop-nav, 1 for gridworld)");
+                 "number of agents n (default: 5 for the multi-task models and coop-nav-factored, 3 for coop-nav, 1 "
+                 "for gridworld)");
   app.add_option("--coop-rows", o.coop_rows, "coop-nav grid rows (default 3)");
   app.add_option("--coop-cols", o.coop_cols, "coop-nav grid columns (default 3)");
   app.add_option("--horizon", o.horizon, "override the models' horizon (required with --cassandra)");

@@ -31,7 +31,7 @@ const std::vector<std::string>& experiment_names() {
   static const std::vector<std::string> names = {"multitask_ring", "multitask_dense", "multitask_bipartite",
                                                  "multitask_beta", "single_agent",    "single_agent_mountaincar",
                                                  "coop_nav",       "generalization",  "consensus_tracking",
-                                                 "topologies",     "conditions"};
+                                                 "topologies",     "conditions",      "coop_nav_paper"};
   return names;
 }
 
@@ -62,16 +62,21 @@ ExperimentSettings settings_for(const ExperimentOptions& o) {
     s.coop_rows = 3;
     s.coop_cols = 3;
     s.coop_agents = 3;
+    s.coop_paper_iterations = 200;
+    s.coop_paper_topologies = {"paper-ring", "paper-dense", "paper-bipartite"};
     s.betas = {0.05, 0.1, 0.2, 0.4, 0.6, 0.8, 1.0};
   } else {
     s.seeds = 3;
     s.multitask_iterations = 100;
     s.single_agent_iterations = 300;
     s.coop_iterations = 100;
+    s.coop_paper_iterations = 100;
+    s.coop_paper_topologies = {"paper-ring", "paper-dense"};
     s.betas = {0.05, 0.2, 0.6, 1.0};
   }
   if (o.seeds > 0) s.seeds = o.seeds;
-  if (o.iterations > 0) s.multitask_iterations = s.single_agent_iterations = s.coop_iterations = o.iterations;
+  if (o.iterations > 0)
+    s.multitask_iterations = s.single_agent_iterations = s.coop_iterations = s.coop_paper_iterations = o.iterations;
   return s;
 }
 
@@ -122,6 +127,7 @@ struct ExperimentRunner::Impl {
   std::map<std::string, std::unique_ptr<Setting>> settings_by_key;
   std::map<std::string, RunOutcome> cache;  ///< config_key + "#" + replicate
   const core::ProcessGroup* procs = &core::one_process();
+  std::shared_ptr<const tabular::FactoredModel> coop_paper_model;  ///< coop_nav_paper's task, built once
 
   static constexpr double kEtaGrid = 0.001;  // NOTATION.md "Step size default": learns on the paper-reward GridWorld
   // MDNPG's direction (F + 0.1 I)^-1 y is up to 1/damping = 10 times the gradient's, and at
@@ -163,6 +169,12 @@ struct ExperimentRunner::Impl {
       s->models.mdps = {tabular::gridworld(tabular::gridworld_paper_map(), tabular::RewardScale::Paper)};
       s->models.parametrization = tabular::SoftmaxParametrization::tabular(100, 4);
       s->W = one_agent();
+    } else if (key.rfind("coopf/", 0) == 0) {  // coop_nav_paper: the factored model, n = 5, on each topology
+      if (!coop_paper_model)
+        coop_paper_model = std::make_shared<const tabular::FactoredModel>(
+            tabular::cooperative_navigation_factored(coop_paper_options(settings.coop_paper_agents)));
+      s->models = core::AgentModels::of(coop_paper_model);
+      s->W = paper_w(key.substr(6), coop_paper_model->num_agents());
     } else {  // coop/<topology>
       tabular::CoopNavOptions c;
       c.num_agents = settings.coop_agents;
@@ -474,12 +486,60 @@ struct ExperimentRunner::Impl {
           << " agents (slip 0.1, gamma 0.95, H 20, landmarks from seed 0), ring with weights 1/(deg+1)"
           << (settings.coop_agents == 3 ? " (for n = 3 the ring is the complete graph, W = J/3)" : "") << ". T = " << T
           << ", eta = " << kEtaCoop << ", beta = " << kBetaMulti
-          << "; MDNPG uses the sampled per-agent Fisher blocks (Lemma `lemma: FIM`). The paper's 5 agents "
-          << "are out of reach of exact calculus (4^5 joint cells x 5^5 joint actions). "
+          << "; MDNPG uses the sampled per-agent Fisher blocks (Lemma `lemma: FIM`). The paper's 5 agents with "
+          << "policies on the joint state are out of reach of exact calculus (9^5 joint cells x 5^5 joint actions); "
+          << "coop_nav_paper runs them with local observations, exact by the factored calculus. "
           << value_propagation_note(*s, curves.runs.back().second);
     ExperimentResult r;
     r.id = "coop_nav";
     r.document = figure(r.id, "Cooperative navigation (exact team value)", curves.series, notes.str());
+    r.summary = final_summary(r.id, curves.runs);
+    return r;
+  }
+
+  /// The task of coop_nav_paper: the paper's reward -distance - sum of collisions (per pair),
+  /// random starts ("each agent at a randomly initialized location"), landmarks from seed 0.
+  static tabular::CoopNavOptions coop_paper_options(int n) {
+    tabular::CoopNavOptions c;
+    c.num_agents = n;
+    c.rows = c.cols = 3;
+    c.start_uniform = true;
+    c.collision = tabular::Collision::PerPair;
+    c.seed = 0;
+    return c;
+  }
+
+  // Figures `fig: navigation_ring`, `fig: navigation_fc`, `fig: navigation_bi` at n = 5.
+  ExperimentResult coop_paper(const std::function<void(int, int)>& progress) {
+    const int T = settings.coop_paper_iterations;
+    std::vector<RunSpec> bases;
+    for (const auto& topo : settings.coop_paper_topologies)
+      for (const Algorithm* a : {&kMdnpg, &kMdpgt})
+        bases.push_back({setting("coopf/" + topo), a, kEtaCoop, kBetaMulti, T, 0});
+    const auto label = [](const std::string& key) {
+      for (const auto& [k, l] : kPaperTopologies)
+        if (key == std::string("coopf/") + k) return std::string(l);
+      return key;
+    };
+    const auto curves = run_series(
+        bases, [&](const RunSpec& b) { return std::string(b.algorithm->label) + ", " + label(b.setting->key); },
+        progress);
+    const auto c = coop_paper_options(settings.coop_paper_agents);
+    std::ostringstream notes;
+    notes << "Paper: Figures `fig: navigation_ring`, `fig: navigation_fc`, `fig: navigation_bi` at the paper's n = "
+          << c.num_agents << " agents. Cooperative navigation on a " << c.rows << "x" << c.cols
+          << " grid (slip 0.1, gamma 0.95, H 20, random starts, landmarks from seed 0), reward -0.5 distance / max "
+             "distance - 0.5/(n-1) per agent in the same cell (the paper's -distance - sum of collisions, scaled to "
+             "[-1, 0]). Deviation: each agent's policy sees its own cell (pi_i(a_i|s_i)), where the paper's sees the "
+             "joint state; with it the exact value, gradient and Fisher blocks are sums over single agents and "
+             "pairs (tabular/factored.hpp), so n = 5 (9^5 joint cells x 5^5 joint actions) is exact. "
+          << "T = " << T << ", eta = " << kEtaCoop << ", beta = " << kBetaMulti
+          << "; MDNPG uses the sampled Fisher. PG with entropy and value propagation run on enumerated models only "
+             "(coop_nav, n = "
+          << settings.coop_agents << ").";
+    ExperimentResult r;
+    r.id = "coop_nav_paper";
+    r.document = figure(r.id, "Cooperative navigation, n = 5 (exact team value, factored)", curves.series, notes.str());
     r.summary = final_summary(r.id, curves.runs);
     return r;
   }
@@ -620,6 +680,7 @@ ExperimentResult ExperimentRunner::run(const std::string& name, const std::funct
   if (name == "single_agent") return impl_->single(false, progress);
   if (name == "single_agent_mountaincar") return impl_->single(true, progress);
   if (name == "coop_nav") return impl_->coop(progress);
+  if (name == "coop_nav_paper") return impl_->coop_paper(progress);
   if (name == "generalization") return impl_->table(progress);
   if (name == "consensus_tracking") return impl_->consensus_tracking(progress);
   if (name == "topologies") return topologies_experiment();

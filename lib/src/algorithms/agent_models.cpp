@@ -13,8 +13,14 @@ double consensus_error(const Eigen::MatrixXd& X) { return (X.colwise() - X.rowwi
 
 GlobalObjective global_objective(const AgentModels& models, const std::vector<double>& x) {
   const tabular::SoftmaxPolicy<double> p(models.parametrization, x);
-  const double n = static_cast<double>(models.mdps.size());
   GlobalObjective out;
+  if (models.factored) {
+    const auto t = tabular::team_objective(*models.factored, p);
+    out.value = t.value;
+    out.gradient = Eigen::Map<const Eigen::VectorXd>(t.gradient.data(), static_cast<Eigen::Index>(t.gradient.size()));
+    return out;
+  }
+  const double n = static_cast<double>(models.mdps.size());
   out.gradient = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(x.size()));
   for (const auto& mdp : models.mdps) {
     const auto an = tabular::analyze(mdp, p, {true, false, false});

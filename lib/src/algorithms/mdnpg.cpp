@@ -40,7 +40,16 @@ class Runner {
   /// Exact analysis of agent i's own model at its own copy (gradient and, if needed, Fisher).
   tabular::ExactAnalysis<double> own(const MatrixXd& Theta, int i) const {
     const bool fisher = o_.preconditioner.kind != PreconditionerKind::Identity && !o_.sampled_fisher;
+    if (m_.factored) return tabular::analyze_agent(*m_.factored, i, policy(Theta, i), {true, fisher, false});
     return tabular::analyze(m_.mdps[static_cast<std::size_t>(i)], policy(Theta, i), {true, fisher, false});
+  }
+
+  /// tau ~ p_i(.|theta) from pi(theta)'s table, on agent i's stream: its MDP, or the factored
+  /// model with its reward r_i.
+  Trajectory draw(int i, const tabular::PolicyTable<double>& table) {
+    auto& rng = rng_[static_cast<std::size_t>(i)];
+    if (m_.factored) return sample_trajectory(*m_.factored, i, table, rng);
+    return sample_trajectory(m_.mdps[static_cast<std::size_t>(i)], table, rng);
   }
 
   std::vector<double> precondition(const tabular::ExactAnalysis<double>& an, const SoftmaxPolicy<double>& p,
@@ -49,8 +58,7 @@ class Runner {
     if (o_.sampled_fisher) {
       auto& tau = last_tau_[static_cast<std::size_t>(i)];
       if (o_.gradient != GradientSource::Reinforce || tau.actions.empty()) {  // no estimator trajectory: draw one
-        tau = sample_trajectory(m_.mdps[static_cast<std::size_t>(i)], tabular::policy_table(p),
-                                rng_[static_cast<std::size_t>(i)]);
+        tau = draw(i, tabular::policy_table(p));
         return apply_preconditioner(sampled_fisher(tau, p), y, o_.preconditioner);
       }
       // tau_i^t was drawn under theta_i^t = p, and its pi(.|s^h) are those the estimator used.
@@ -70,11 +78,10 @@ class Runner {
     auto& tab = table_[static_cast<std::size_t>(i)];
     tab = tabular::policy_table(p);
     std::vector<double> v(static_cast<std::size_t>(d_), 0.0);
-    const auto& mdp = m_.mdps[static_cast<std::size_t>(i)];
     for (int b = 0; b < o_.batch_size; ++b) {
-      auto tau = sample_trajectory(mdp, tab, rng_[static_cast<std::size_t>(i)]);
+      auto tau = draw(i, tab);
       auto on = evaluate_on(tau, p, tab);
-      const auto g = reinforce_gradient(tau, p, on, mdp.gamma(), o_.baseline);
+      const auto g = reinforce_gradient(tau, p, on, m_.gamma(), o_.baseline);
       if (b == 0) {
         last_tau_[static_cast<std::size_t>(i)] = tau;
         last_on_[static_cast<std::size_t>(i)] = std::move(on);
@@ -97,18 +104,17 @@ class Runner {
                                     double& omega) {
     omega = 1.0;
     if (o_.gradient != GradientSource::Reinforce) return noisy(exact_grad, i);
-    const auto& mdp = m_.mdps[static_cast<std::size_t>(i)];
     auto& tau = last_tau_[static_cast<std::size_t>(i)];
     // table_[i] holds pi(theta_i^t) (drawn from at the previous step): it gives the old policy on
     // the new trajectory, and the new table both the draw and the new policy on it.
     auto& table = table_[static_cast<std::size_t>(i)];
     const tabular::PolicyTable<double> old_table = std::move(table);
     table = tabular::policy_table(p_new);
-    tau = sample_trajectory(mdp, table, rng_[static_cast<std::size_t>(i)]);
+    tau = draw(i, table);
     auto& on = last_on_[static_cast<std::size_t>(i)];
     on = evaluate_on(tau, p_new, table);
-    return momentum_estimate(tau, v_prev, p_old, evaluate_on(tau, p_old, old_table), p_new, on, mdp.gamma(),
-                             o_.baseline, o_.momentum, o_.importance, &omega);
+    return momentum_estimate(tau, v_prev, p_old, evaluate_on(tau, p_old, old_table), p_new, on, m_.gamma(), o_.baseline,
+                             o_.momentum, o_.importance, &omega);
   }
 
   /// V(x) and grad V(x) of the global objective (eq. `eq: marl1`, agent_models.hpp).
@@ -345,7 +351,11 @@ RunResult run_mdnpg(const AgentModels& models, const Communicator& comm, const s
 RunResult detail::run_mdnpg(const AgentModels& models, const Communicator& comm, const std::vector<double>& theta0,
                             const MdnpgOptions& options, const RunControl& control) {
   if (comm.num_agents() < 1) throw InvalidInput("mdnpg", "num_agents", "", std::to_string(comm.num_agents()), ">= 1");
-  validate_run_inputs("mdnpg", models, theta0, comm.num_agents());
+  validate_run_inputs("mdnpg", models, theta0, comm.num_agents(), /*factored_ok=*/true);
+  if (control.exact_detail && models.factored)
+    throw InvalidInput("mdnpg", "exact detail (--trace-level exact)", "", models.factored->name() + " (factored)",
+                       "an enumerated model per agent: the moment dynamic programs of the exact detail run on "
+                       "TabularMdp models (tabular/exact.hpp)");
   if (control.exact_detail && comm.ranks() > 1)
     throw InvalidInput("mdnpg", "exact detail (--trace-level exact)", "", std::to_string(comm.ranks()) + " processes",
                        "one process: the exact detail reads every agent's own analysis and trajectories");

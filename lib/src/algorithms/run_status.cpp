@@ -88,10 +88,23 @@ Eigen::MatrixXd as_agent_row(const std::vector<double>& per_agent) {
 }
 
 void validate_run_inputs(const std::string& source, const AgentModels& models, const std::vector<double>& theta0,
-                         int required_agents) {
+                         int required_agents, bool factored_ok) {
   if (!models.parametrization) throw InvalidInput(source, "parametrization", "", "null", "a parametrisation");
-  if (models.mdps.empty()) throw InvalidInput(source, "agents", "", "0 models", ">= 1 model");
-  if (required_agents > 0 && static_cast<int>(models.mdps.size()) != required_agents)
+  if (models.factored) {
+    if (!factored_ok)
+      throw InvalidInput(source, "model", "", models.factored->name() + " (factored)",
+                         "a model per agent: factored models run with the methods of the MDNPG loop (mdnpg, mdpgt, "
+                         "exact-npg, exact-gt, noisy-npg)");
+    if (models.parametrization != models.factored->parametrization())
+      throw InvalidInput(source, "parametrization", "", models.parametrization->describe(),
+                         "the factored model's " + models.factored->parametrization()->describe());
+    if (required_agents > 0 && models.factored->num_agents() != required_agents)
+      throw InvalidInput(source, "agents", "", std::to_string(models.factored->num_agents()) + " agents",
+                         "one per agent of the graph (" + std::to_string(required_agents) + ")");
+  } else if (models.mdps.empty()) {
+    throw InvalidInput(source, "agents", "", "0 models", ">= 1 model");
+  }
+  if (!models.factored && required_agents > 0 && static_cast<int>(models.mdps.size()) != required_agents)
     throw InvalidInput(source, "agents", "", std::to_string(models.mdps.size()) + " models",
                        "one model per agent (" + std::to_string(required_agents) + ")");
   if (theta0.size() != static_cast<std::size_t>(models.parametrization->num_params()))

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace mdnpg::core {
 namespace {
@@ -18,6 +19,41 @@ std::vector<double> score_sum(const Trajectory& tau, const tabular::SoftmaxPolic
     for (std::size_t i = 0; i < I.size(); ++i) S[uz(I[i])] += loc[i];
   }
   return S;
+}
+
+/// sampled_fisher of a factored trajectory: psi_h = the step's m local scores, one after the
+/// other on the union of their supports (distinct agents' supports are disjoint).
+tabular::BlockFisher<double> sampled_fisher_factored(const Trajectory& tau, const tabular::SoftmaxParametrization& par,
+                                                     const PolicyOnTrajectory& on) {
+  tabular::BlockFisher<double> F;
+  F.dim = par.num_params();
+  F.disjoint = false;
+  const std::size_t m = uz(tau.decisions_per_step), H = tau.actions.size() / m;
+  std::map<std::vector<int>, std::size_t> block_of;  // the tuple of local states -> block
+  const double w = 1.0 / static_cast<double>(H);
+  std::vector<double> psi;
+  for (std::size_t h = 0; h < H; ++h) {
+    const std::vector<int> key(tau.states.begin() + static_cast<std::ptrdiff_t>(h * m),
+                               tau.states.begin() + static_cast<std::ptrdiff_t>((h + 1) * m));
+    auto it = block_of.find(key);
+    if (it == block_of.end()) {
+      std::vector<int> index;
+      for (int s : key) {
+        const auto I = par.support(s);
+        index.insert(index.end(), I.begin(), I.end());
+      }
+      const std::size_t k = index.size();
+      F.blocks.push_back({key[0], std::move(index), std::vector<double>(k * k, 0.0)});
+      it = block_of.emplace(key, F.blocks.size() - 1).first;
+    }
+    psi.assign(on.scores.begin() + static_cast<std::ptrdiff_t>(on.score_begin[h * m]),
+               on.scores.begin() + static_cast<std::ptrdiff_t>(on.score_begin[(h + 1) * m]));
+    auto& M = F.blocks[it->second].matrix;
+    const std::size_t k = psi.size();
+    for (std::size_t i = 0; i < k; ++i)
+      for (std::size_t j = 0; j < k; ++j) M[i * k + j] += w * psi[i] * psi[j];
+  }
+  return F;
 }
 
 /// The scores psi(s^h, a^h) of `on` from its pi.
@@ -123,6 +159,7 @@ tabular::BlockFisher<double> sampled_fisher(const Trajectory& tau, const tabular
 tabular::BlockFisher<double> sampled_fisher(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy,
                                             const PolicyOnTrajectory& on) {
   const auto& par = policy.parametrization();
+  if (tau.decisions_per_step > 1) return sampled_fisher_factored(tau, par, on);
   tabular::BlockFisher<double> F;
   F.dim = policy.num_params();
   F.disjoint = par.disjoint_supports();

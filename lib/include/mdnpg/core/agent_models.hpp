@@ -7,15 +7,31 @@
 #include <memory>
 #include <vector>
 
+#include "mdnpg/tabular/factored.hpp"
 #include "mdnpg/tabular/mdp.hpp"
 #include "mdnpg/tabular/policy.hpp"
 
 namespace mdnpg::core {
 
-/// What the agents see: agent i samples mdps[i]; all share one parametrisation.
+/// What the agents see: agent i samples mdps[i]; all share one parametrisation. Or, for a
+/// factored collaborative model (tabular/factored.hpp), `factored` is set, `mdps` is empty and
+/// agent i samples the factored model with its reward r_i under the local-observation product
+/// parametrisation (`parametrization` = factored->parametrization()); the methods of the MDNPG
+/// loop run on it, the others refuse it (validate_run_inputs).
 struct AgentModels {
   std::vector<tabular::TabularMdp> mdps;
   std::shared_ptr<const tabular::SoftmaxParametrization> parametrization;
+  std::shared_ptr<const tabular::FactoredModel> factored = nullptr;
+  int num_agents() const { return factored ? factored->num_agents() : static_cast<int>(mdps.size()); }
+  double gamma() const { return factored ? factored->gamma() : mdps.at(0).gamma(); }
+  int horizon() const { return factored ? factored->horizon() : mdps.at(0).horizon(); }
+  /// The models of a factored collaborative model.
+  static AgentModels of(std::shared_ptr<const tabular::FactoredModel> f) {
+    AgentModels m;
+    m.parametrization = f->parametrization();
+    m.factored = std::move(f);
+    return m;
+  }
 };
 
 /// theta^0 of every run of the toolkit: the zero vector of the shared parametrisation (length
@@ -35,8 +51,8 @@ struct GlobalObjective {
   Eigen::VectorXd gradient;  ///< grad V(x), length d
 };
 
-/// V(x) and grad V(x). The sums run over the agents in index order, each term divided by n
-/// before it is added (V += V_i / n, g_k += (grad V_i)_k / n): every caller (the records of the
+/// V(x) and grad V(x) (for a factored model by tabular::team_objective). The sums run over the agents in index order,
+/// each term divided by n before it is added (V += V_i / n, g_k += (grad V_i)_k / n): every caller (the records of the
 /// MDNPG loop and of the baselines, mdnpg run's theta_out) gets the same bits.
 GlobalObjective global_objective(const AgentModels& models, const std::vector<double>& x);
 GlobalObjective global_objective(const AgentModels& models, const Eigen::VectorXd& x);

@@ -69,7 +69,11 @@ std::vector<double> momentum_estimate(const Trajectory& tau, const std::vector<d
 
 /// The one-trajectory sampled Fisher matrix of the paper's experiments,
 ///   F_hat(tau) = (1/H) sum_{h<H} psi(s^h,a^h) psi(s^h,a^h)^T,
-/// an unbiased estimate of `def fim` (tested by enumeration). One block per visited state.
+/// an unbiased estimate of `def fim` (tested by enumeration). One block per visited state. For a
+/// trajectory of a factored model psi(s^h, a^h) is the concatenation of the step's m local scores
+/// (the cross-agent products included, as the paper's estimator has them): one block per visited
+/// tuple (s_1^h, ..., s_m^h) on the union of the agents' supports; the blocks overlap
+/// (BlockFisher::disjoint false).
 tabular::BlockFisher<double> sampled_fisher(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy);
 /// The same with on = evaluate_on(tau, policy) given.
 tabular::BlockFisher<double> sampled_fisher(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy,

@@ -60,8 +60,10 @@ Eigen::MatrixXd as_agent_row(const std::vector<double>& per_agent);
 /// The checks every method makes of its inputs before it runs (InvalidInput naming `source`, the
 /// field, the index, the value and the constraint): a parametrisation, >= 1 model, exactly
 /// `required_agents` models when > 0, theta0 of length d with every entry finite, and every model
-/// with the S and A of the shared parametrisation.
+/// with the S and A of the shared parametrisation. A factored model (AgentModels::factored) is
+/// refused unless `factored_ok` (the methods of the MDNPG loop), and then needs its own
+/// parametrisation and `required_agents` agents.
 void validate_run_inputs(const std::string& source, const AgentModels& models, const std::vector<double>& theta0,
-                         int required_agents);
+                         int required_agents, bool factored_ok = false);
 
 }  // namespace mdnpg::core

@@ -25,6 +25,7 @@
 #include "mdnpg/proofs_checks/instance.hpp"
 #include "mdnpg/tabular/enumeration.hpp"
 #include "mdnpg/tabular/exact.hpp"
+#include "mdnpg/tabular/factored.hpp"
 
 namespace mdnpg::proofs_checks {
 
@@ -162,6 +163,16 @@ std::vector<CheckResult> check_discounted_fim(const std::vector<ModelPoint>& poi
 /// off-block entry, and the max deviation of the diagonal blocks.
 std::vector<CheckResult> check_lemma_fim(const ModelPoint& point, const std::vector<tabular::ParamBlock>& blocks,
                                          const std::vector<int>& action_sizes);
+/// `lemma: FIM` on a factored collaborative model at its own size (the paper's n = 5 cooperative
+/// navigation, where the joint space is not enumerated): check_lemma_fim on every pair chain
+/// (j, k) under the pair's product policy (tabular::pair_parameters), and the factored Fisher
+/// (blockdiag_j of the agents' own chains, tabular::analyze_agent) against the diagonal blocks of
+/// the pair chains of `pairs_of` folded onto the local parameters (a second route: the pair
+/// chain's marginal). `pairs_of` is `model` itself in the suite; a test passes another model (a
+/// wrong slip) as the negative control.
+std::vector<CheckResult> check_lemma_fim_factored(const tabular::FactoredModel& model,
+                                                  const tabular::FactoredModel& pairs_of,
+                                                  const std::vector<double>& theta, const std::string& where);
 /// The negative control of `lemma: FIM`: a joint softmax that is not a product, pi(a|s) ∝
 /// exp(sum_j theta_[j](s, a_j) + c phi(s, a)) with a fixed interaction feature phi (its own last
 /// coordinate, value c), as a log-linear softmax; per-agent coordinates = all but the last.

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mdnpg/tabular/factored.hpp"
 #include "mdnpg/tabular/mdp.hpp"
 #include "mdnpg/tabular/multi_agent.hpp"
 
@@ -60,8 +61,11 @@ GridMap parse_grid_map(const std::string& text, const std::string& source);
 /// = one of 5 moves per agent (0 stay, 1 up, 2 down, 3 left, 4 right; off-grid moves stay).
 /// With probability `slip` an agent's move is replaced by "stay" (independently per agent).
 /// Reward of agent i on arriving: -0.5 * dist_i / max_dist - 0.5 * [another agent is in agent i's
-/// cell] (a collision), so r_i lies in [-1, 0]. Landmarks are drawn from `seed` (distinct cells)
-/// unless given; all agents start at cell 0 ... n-1 (row-major) unless `start_uniform`.
+/// cell] (a collision; Collision::AnyOther), or - 0.5/(n-1) * #{j != i in agent i's cell}
+/// (Collision::PerPair: a sum of pairwise terms, the same for n = 2), so r_i lies in [-1, 0].
+/// Landmarks are drawn from `seed` (distinct cells) unless given; all agents start at cell
+/// 0 ... n-1 (row-major) unless `start_uniform`.
+enum class Collision { AnyOther, PerPair };
 struct CoopNavOptions {
   int rows = 3, cols = 3, num_agents = 2;
   double slip = 0.1;
@@ -70,8 +74,15 @@ struct CoopNavOptions {
   bool start_uniform = false;
   std::vector<int> landmarks;  ///< cells; empty = drawn from seed
   std::uint64_t seed = 0;
+  Collision collision = Collision::AnyOther;
 };
 CollaborativeModel cooperative_navigation(const CoopNavOptions& o);
+/// The same task with local observations as a factored model (factored.hpp): agent i on the
+/// grid chain with u_i = -0.5 dist_i / max_dist on arrival, a pair term -0.5/(n-1) [s_i' = s_j']
+/// for both agents of every pair, rho0 the product of the start cells (or uniform). Needs
+/// Collision::PerPair for n >= 3 (AnyOther is not a sum of pairwise terms). No joint space is
+/// built, so n is bounded by the cells only (n <= rows * cols).
+FactoredModel cooperative_navigation_factored(const CoopNavOptions& o);
 
 /// MountainCar (Moore 1990; the Gym dynamics v' = clip(v + 0.001 (a - 1) - 0.0025 cos(3 p)),
 /// p' = clip(p + v'), v' = 0 at the left wall) on a position x velocity grid of bins, plus one

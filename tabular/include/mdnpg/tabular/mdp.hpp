@@ -85,6 +85,9 @@ class TabularMdp {
   /// finite; checked). Used for the agents of a collaborative model, which share P.
   TabularMdp with_rewards(std::vector<double> entry_rewards, std::string name,
                           const std::string& source = "rewards") const;
+  /// The same dynamics, rewards, gamma and H with another rho0 (size S, entries in [0, 1],
+  /// summing to 1 within tol::probability_sum(S); checked). Shares the dynamics.
+  TabularMdp with_initial_distribution(std::vector<double> rho0, const std::string& source = "rho0") const;
   /// The same MDP with another horizon (H >= 1) or discount (in [0, 1]).
   TabularMdp with_horizon(int horizon) const;
   TabularMdp with_gamma(double gamma) const;

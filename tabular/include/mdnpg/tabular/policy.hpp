@@ -38,6 +38,14 @@ class SoftmaxParametrization {
  public:
   static std::shared_ptr<const SoftmaxParametrization> tabular(int num_states, int num_actions);
   static std::shared_ptr<const SoftmaxParametrization> product(int num_states, std::vector<int> action_sizes);
+  /// The local-observation product policy of a factored collaborative model (factored.hpp):
+  /// pi(a|s) = prod_j pi_j(a_j|s_j), agent j seeing only its own state s_j in 0..local_states[j),
+  /// every agent with A actions. Its theta is the tabular softmax over the sum_j S_j local states
+  /// (local state s_j of agent j is "state" offset_j + s_j, offset_j = sum_{k<j} S_k):
+  /// theta[(offset_j + s_j) * A + a_j], one agent block per agent. Kind TabularSoftmax (its
+  /// score, Fisher blocks and preconditioner are those of that tabular softmax).
+  static std::shared_ptr<const SoftmaxParametrization> local_product(const std::vector<int>& local_states,
+                                                                     int num_actions);
   /// features: S*A*k numbers, phi(s,a)_i at index (s*A + a)*k + i; all finite (checked).
   static std::shared_ptr<const SoftmaxParametrization> log_linear(int num_states, int num_actions, int num_features,
                                                                   const std::vector<double>& features);
@@ -74,6 +82,7 @@ class SoftmaxParametrization {
   std::vector<double> features_;  // per state |I(s)| x A column-major, concatenated
   std::vector<ParamBlock> blocks_;
   std::vector<int> action_sizes_;
+  bool local_product_ = false;
 };
 
 /// A softmax policy pi_theta: a parametrisation plus theta, in scalar type T.

@@ -7,6 +7,8 @@
 //   single_agent        Figure `fig: gridworld` (of `fig: singleagent1`): momentum NPG / PG, SRVR-NPG, PPO;
 //   single_agent_mountaincar  Figure `fig: mountaincar`: the same four on the discretised MountainCar;
 //   coop_nav            Figure `fig: navigation_ring`: MDNPG, MDPGT, PG with entropy, product policy;
+//   coop_nav_paper      Figures `fig: navigation_ring` / `_fc` / `_bi` at the paper's n = 5: MDNPG and MDPGT
+//       on the three topologies, local-observation policies, exact by the factored calculus;
 //   generalization      Table `tab: task`: exact V_j of each learned policy on each grid j;
 //   consensus_tracking  the consensus and tracking errors (Lemmas `errorX`, `lemma tracking`) of the
 //       MDNPG runs of multitask_* against t (no figure in the paper);
@@ -64,7 +66,10 @@ struct ExperimentSettings {
   int single_agent_iterations = 100;
   int coop_iterations = 100;
   int coop_rows = 2, coop_cols = 2, coop_agents = 3;
-  std::vector<double> betas;  ///< Figure `fig: task_beta`
+  /// coop_nav_paper: the paper's n = 5 on a 3x3 grid (tabular/factored.hpp), T and topologies.
+  int coop_paper_agents = 5, coop_paper_iterations = 100;
+  std::vector<std::string> coop_paper_topologies;  ///< keys of paper_w
+  std::vector<double> betas;                       ///< Figure `fig: task_beta`
 };
 ExperimentSettings settings_for(const ExperimentOptions& o);
 
