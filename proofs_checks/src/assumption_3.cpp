@@ -46,10 +46,13 @@ std::vector<CheckResult> check_assumption_3(const RunInstance& r, const PaperCon
       if (st.exact.agent.rows() == n) {
         const double tol =
             8.0 * mdp.horizon() * mdp.num_states() * mdp.num_actions() * u * std::max(1.0, mom.second_moment);
-        out.push_back(check_identity("assumption 3",
-                                     "recomputed Var(g_i(.; theta_i^t)) = the run's recorded exact value", mom.variance,
-                                     st.exact.agent(i, 2), tol,
-                                     r.description + "; t = " + std::to_string(st.t) + ", agent " + std::to_string(i)));
+        // The run's record is tabular::reinforce_moments at the same theta and baseline: one
+        // route, so a bookkeeping check (the records hold what the DP gives), not support.
+        out.push_back(as_consistency(
+            check_identity("assumption 3", "recomputed Var(g_i(.; theta_i^t)) = the run's recorded exact value",
+                           mom.variance, st.exact.agent(i, 2), tol,
+                           r.description + "; t = " + std::to_string(st.t) + ", agent " + std::to_string(i)),
+            "both sides are tabular::reinforce_moments at theta_i^t with the run's baseline (the records call it)"));
       }
     }
     out.push_back(check_le("assumption 3", "path: max_i Var(g_i(.; theta_i^t)) <= nu_i^2 = C_g^2", worst, Cg2, var_tol,

@@ -84,9 +84,15 @@ std::vector<CheckResult> check_assumption_4(const RunInstance& r, double mu, dou
       out.push_back(check_identity(
           "assumption 4", "F_i v = 0 for the indicator v of each (state, agent block): F is singular at every theta",
           fisher_null_residual(mdp, pol), 0.0, 8.0 * A * u * lmax, w));
-      out.push_back(
+      // A Fisher is positive semidefinite, so lambda_min(F_i) + eps >= eps = mu_F for every theta:
+      // the damped form cannot fail at mu_F <= eps (it could only if mu_F > eps were claimed).
+      auto damped =
           check_le("assumption 4", "F + eps I (damped): mu_F <= lambda_min(F_i + eps I) = lambda_min(F_i) + eps", mu,
-                   lmin + eps, tol + 4 * u * eps, w + ", mu_F = " + format_value(mu) + ", eps = " + format_value(eps)));
+                   lmin + eps, tol + 4 * u * eps, w + ", mu_F = " + format_value(mu) + ", eps = " + format_value(eps));
+      out.push_back(mu <= eps ? as_structural(std::move(damped),
+                                              "lambda_min(F + eps I) >= eps for any PSD F, and mu_F = " +
+                                                  format_value(mu) + " <= eps: it can fail only for mu_F > eps")
+                              : std::move(damped));
     }
   return out;
 }

@@ -14,6 +14,18 @@ double fisher_eig_tolerance(const RunInstance& r, double G) {
   const double d = r.models.parametrization->num_params();
   return rounding_tolerance(dp_chain(r) + d * d + 1, G);
 }
+
+/// For tabular softmax each state block of F is d(s) (diag(pi_s) - pi_s pi_s^T) with d(s) <= 1,
+/// whose eigenvalues are at most 1/2: lambda_max(F) <= 1/2 whatever theta. A bound G >= 1/2 + extra
+/// therefore holds on every run (structural), with the threshold in the note.
+constexpr double kTabularFisherNormBound = 0.5;
+CheckResult fisher_bound(CheckResult res, const RunInstance& r, double extra, double G, const std::string& what) {
+  if (r.models.parametrization->kind() != tabular::PolicyKind::TabularSoftmax || r.models.factored ||
+      !(kTabularFisherNormBound + extra <= G))
+    return res;
+  return as_structural(std::move(res), "lambda_max(F) <= 1/2 for tabular softmax at every theta, and 1/2" + what +
+                                           " <= G = " + format_value(G) + ": it can fail only when G < 1/2" + what);
+}
 }  // namespace
 
 std::vector<CheckResult> check_eig_of_h(const RunInstance& r, const PaperConstants& c) {
@@ -21,9 +33,11 @@ std::vector<CheckResult> check_eig_of_h(const RunInstance& r, const PaperConstan
   const double tol = fisher_eig_tolerance(r, c.G);
   for (const auto& st : r.states)
     for (Eigen::Index i = 0; i < st.exact.agent.rows(); ++i)
-      out.push_back(check_le("eig of H", "lambda_max(F_i) + eps <= G, so 1/G <= eig(H_i) <= 1/mu_F",
-                             st.exact.agent(i, 1) + c.mu_F, c.G, tol,
-                             r.description + "; t = " + std::to_string(st.t) + ", agent " + std::to_string(i)));
+      out.push_back(
+          fisher_bound(check_le("eig of H", "lambda_max(F_i) + eps <= G, so 1/G <= eig(H_i) <= 1/mu_F",
+                                st.exact.agent(i, 1) + c.mu_F, c.G, tol,
+                                r.description + "; t = " + std::to_string(st.t) + ", agent " + std::to_string(i)),
+                       r, c.mu_F, c.G, " + eps (" + format_value(0.5 + c.mu_F) + ")"));
   return out;
 }
 
@@ -36,9 +50,11 @@ std::vector<CheckResult> check_fisher_norm_le_G(const RunInstance& r, const Pape
   std::vector<CheckResult> out;
   for (const auto& st : r.states)
     for (Eigen::Index i = 0; i < st.exact.agent.rows(); ++i)
-      out.push_back(check_le("eig of H: ||F|| <= G", "||F_i(theta_i^t)||_2 <= G (undamped exact Fisher)",
-                             st.exact.agent(i, 1), c.G, fisher_eig_tolerance(r, c.G),
-                             r.description + "; t = " + std::to_string(st.t) + ", agent " + std::to_string(i)));
+      out.push_back(
+          fisher_bound(check_le("eig of H: ||F|| <= G", "||F_i(theta_i^t)||_2 <= G (undamped exact Fisher)",
+                                st.exact.agent(i, 1), c.G, fisher_eig_tolerance(r, c.G),
+                                r.description + "; t = " + std::to_string(st.t) + ", agent " + std::to_string(i)),
+                       r, 0.0, c.G, ""));
   return out;
 }
 

@@ -31,6 +31,36 @@ const char* to_string(Verdict v) {
   return "?";
 }
 
+const char* to_string(Evidence e) {
+  switch (e) {
+    case Evidence::Independent: return "independent";
+    case Evidence::Consistency: return "consistency";
+    case Evidence::Structural: return "structural";
+    case Evidence::Condition: return "condition";
+  }
+  return "?";
+}
+
+CheckResult as_consistency(CheckResult r, std::string route) {
+  r.evidence = Evidence::Consistency;
+  r.evidence_note = std::move(route);
+  return r;
+}
+
+CheckResult as_structural(CheckResult r, std::string why) {
+  r.evidence = Evidence::Structural;
+  r.evidence_note = std::move(why);
+  return r;
+}
+
+std::vector<CheckResult> with_evidence(std::vector<CheckResult> rs, Evidence e, const std::string& note) {
+  for (auto& r : rs) {
+    r.evidence = e;
+    r.evidence_note = note;
+  }
+  return rs;
+}
+
 namespace {
 double safe_ratio(double lhs, double rhs) {
   if (rhs == 0.0) return lhs == 0.0 ? 1.0 : std::numeric_limits<double>::infinity() * (lhs > 0 ? 1 : -1);
@@ -152,6 +182,7 @@ CheckResult check_condition(std::string label, std::string equation, double lhs,
   r.ratio = safe_ratio(lhs, rhs);
   r.tolerance = 0;  // a condition on exact arithmetic of constants: no rounding allowance
   r.witness = std::move(witness);
+  r.evidence = Evidence::Condition;
   r.verdict = lhs <= rhs ? Verdict::Holds : Verdict::Fails;  // NaN fails
   return r;
 }

@@ -19,6 +19,7 @@ namespace {
 const double kThresholdFactors[] = {1 + 1e-9, 10.0, 1e3, 1e6};
 CheckResult arithmetic(CheckResult r) {
   r.kind = CheckKind::Arithmetic;
+  r.evidence = Evidence::Condition;  // arithmetic on the constants and the printed formulas
   return r;
 }
 }  // namespace

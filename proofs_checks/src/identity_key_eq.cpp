@@ -5,6 +5,7 @@
 // only W 1 = 1 (row-stochastic W). Computed exactly from the run's iterates; nothing is sampled.
 // Cannot show: nothing beyond the identity (no constants involved).
 #include "mdnpg/proofs_checks/checks.hpp"
+#include "mdnpg/tabular/text.hpp"
 #include "mdnpg/tabular/tolerance.hpp"
 
 namespace mdnpg::proofs_checks {
@@ -13,6 +14,13 @@ std::vector<CheckResult> check_key_eq(const RunInstance& r) {
   std::vector<CheckResult> out;
   const auto n = r.W.rows();
   const Eigen::MatrixXd Wc = r.W - Eigen::MatrixXd::Constant(n, n, 1.0 / static_cast<double>(n));
+  // Structural when W 1 = 1 (to rounding): then it holds for every a, so the run's iterates add
+  // nothing; it can fail only for a W whose rows do not sum to 1.
+  const double row_defect = (r.W.rowwise().sum().array() - 1.0).abs().maxCoeff();
+  const bool stochastic = row_defect <= 4.0 * static_cast<double>(n) * tol::kUnitRoundoff;
+  const std::string why =
+      "((W - J/n) (x) I)(1 (x) x) = (W 1 - 1) (x) x = 0 for every x when W 1 = 1 (max |W 1 - 1| = " +
+      format_value(row_defect) + "): holds for any a; it fails only for W 1 != 1";
   for (const auto& st : r.states)
     for (const auto* X : {&st.theta, &st.y, &st.d}) {
       const Eigen::MatrixXd lhs = *X * Wc.transpose();
@@ -21,9 +29,9 @@ std::vector<CheckResult> check_key_eq(const RunInstance& r) {
       // entry; in norm <= 4 n u ||Wc||_F ||X||_F.
       const double tol = 4.0 * static_cast<double>(n) * tol::kUnitRoundoff * Wc.norm() * X->norm() + 1e-300;
       const char* which = X == &st.theta ? "theta^t" : X == &st.y ? "y^{t+1}" : "d^t";
-      out.push_back(check_identity("key eq", "((W - J/n) (x) I) a = ((W - J/n) (x) I)(a - 1 (x) abar)",
-                                   (lhs - rhs).norm(), 0.0, tol,
-                                   r.description + "; t = " + std::to_string(st.t) + ", a = " + which));
+      auto res = check_identity("key eq", "((W - J/n) (x) I) a = ((W - J/n) (x) I)(a - 1 (x) abar)", (lhs - rhs).norm(),
+                                0.0, tol, r.description + "; t = " + std::to_string(st.t) + ", a = " + which);
+      out.push_back(stochastic ? as_structural(std::move(res), why) : std::move(res));
     }
   return out;
 }

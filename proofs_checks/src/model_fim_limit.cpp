@@ -142,23 +142,34 @@ std::vector<CheckResult> check_discounted_fim(const std::vector<ModelPoint>& poi
     const Eigen::MatrixXd Fr = state_weighted_fisher(pol, drho);
     const double factor = corrected_factor ? 1 / (1 - g) : 1.0;
     const double ratio = Fd.norm() / Fr.norm();
-    out.push_back(check_identity(
-        label,
+    const std::string stated =
         corrected_factor ? "E[sum_h gamma^h psi psi^T] = (1/(1-gamma)) E_{s~d_rho}[psi psi^T] (corrected factor)"
-                         : "E[sum_h gamma^h psi psi^T] = E_{s~d_rho}[psi psi^T] (as written)",
-        (Fd - factor * Fr).cwiseAbs().maxCoeff(), 0.0, tol * factor,
-        pt.where + "; ||F_disc||_F / ||E_{d_rho}[psi psi^T]||_F = " + format_value(ratio) +
-            ", 1/(1-gamma) = " + format_value(1 / (1 - g))));
-    // The Geo(1-gamma) mixture (once, with the as-written call), where affordable (K^2/2 layers
-    // over nnz entries).
-    if (corrected_factor || nnz * K * K / 2 > 5e7) continue;
+                         : "E[sum_h gamma^h psi psi^T] = E_{s~d_rho}[psi psi^T] (as written)";
+    // F_disc and d_rho are both built on tabular's discounted_occupancy: one route, so this
+    // comparison is a consistency check; the Geo route below is the independent one.
+    out.push_back(as_consistency(
+        check_identity(label, stated, (Fd - factor * Fr).cwiseAbs().maxCoeff(), 0.0, tol * factor,
+                       pt.where + "; ||F_disc||_F / ||E_{d_rho}[psi psi^T]||_F = " + format_value(ratio) +
+                           ", 1/(1-gamma) = " + format_value(1 / (1 - g))),
+        "F_disc and d_rho both come from tabular's discounted_occupancy"));
+    // The Geo(1-gamma) mixture of horizon-averaged Fishers (fisher_information_horizon_averaged on
+    // the model cut at each horizon k: the finite-horizon DP, no discounted occupancy), where
+    // affordable (K^2/2 layers over nnz entries).
+    if (nnz * K * K / 2 > 5e7) continue;
     Eigen::MatrixXd Fg = Eigen::MatrixXd::Zero(Fd.rows(), Fd.cols());
     double pk = 1 - g;  // P(H = k) = (1-gamma) gamma^{k-1}, k >= 1
     for (int k = 1; k <= K; ++k, pk *= g)
       Fg += pk * k * dense_fisher(tabular::fisher_information_horizon_averaged(pt.mdp.with_horizon(k), pol));
+    const std::string geo = pt.where + "; K = " + std::to_string(K) + " horizons";
+    if (!corrected_factor)  // the statement's first equality (the series is the Geo mixture)
+      out.push_back(check_identity(
+          label, "E[sum_h gamma^h psi psi^T] = E_{H~Geo(1-gamma) on {1,2,..}}[E[sum_{h<H} psi psi^T | H]]",
+          (Fd - Fg).cwiseAbs().maxCoeff(), 0.0, 2 * tol, geo));
+    // The last equality against the independent route: Geo mixture vs factor E_{d_rho}[psi psi^T].
     out.push_back(check_identity(
-        label, "E[sum_h gamma^h psi psi^T] = E_{H~Geo(1-gamma) on {1,2,..}}[E[sum_{h<H} psi psi^T | H]]",
-        (Fd - Fg).cwiseAbs().maxCoeff(), 0.0, 2 * tol, pt.where + "; K = " + std::to_string(K) + " horizons"));
+        label, stated + " against the Geo(1-gamma) mixture of finite-horizon Fishers",
+        (Fg - factor * Fr).cwiseAbs().maxCoeff(), 0.0, 2 * tol * factor,
+        geo + "; ||Geo mixture||_F / ||E_{d_rho}[psi psi^T]||_F = " + format_value(Fg.norm() / Fr.norm())));
   }
   return out;
 }

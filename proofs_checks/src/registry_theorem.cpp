@@ -5,6 +5,7 @@
 #include "mdnpg/proofs_checks/theorem_checks.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/random.hpp"
+#include "mdnpg/tabular/text.hpp"
 
 namespace mdnpg::proofs_checks {
 namespace {
@@ -52,8 +53,16 @@ std::vector<Statement> theorem_statements() {
        "eta exists",
        CheckKind::Arithmetic,
        [](const SuiteContext& ctx) {
+         // W_omega = +inf (the finding of `assumption 5`): Phi = inf and eta_max = 0 for every run,
+         // whatever the run: the same finding again, not a second one.
          return per_run(ctx, [](const RunInstance& r, const PaperConstants& c) {
-           return check_theorem_invoked_conditions(theorem_constants(c, r, delta_upper_bound(r), true), r.description);
+           const auto k = theorem_constants(c, r, delta_upper_bound(r), true);
+           auto res = check_theorem_invoked_conditions(k, r.description);
+           return std::isfinite(k.W_omega)
+                      ? res
+                      : with_evidence(std::move(res), Evidence::Structural,
+                                      "W_omega = +inf (assumption 5's finding) makes Phi and kappa-terms infinite and "
+                                      "eta_max = 0 for every run: a consequence of that finding, not a second one");
          });
        }},
       {"main result: invoked conditions",
@@ -120,11 +129,21 @@ std::vector<Statement> theorem_statements() {
        CheckKind::Arithmetic,
        [](const SuiteContext&) {
          std::vector<CheckResult> all;
+         // Each inequality is (n^2/T)^k <= 1 for some k > 0: true for every T >= n^2, the premise
+         // of the Remark, so structural; where it can fail (T < n^2) the premise is false, and
+         // those evaluations are reported as not applicable with their values.
+         const std::string why =
+             "each side is (nT)^{-2/3} times (n^2/T)^k, k > 0: holds for every T >= n^2 and "
+             "fails for every T < n^2, where the Remark's premise is false";
          for (int n : {1, 2, 5, 10, 50}) {
-           std::vector<double> Ts;
-           for (double T : {1.0, 1e2, 1e3, 1e4, 1e6, 1e9, 1e12})
-             if (T >= double(n) * n) Ts.push_back(T);
-           append(all, check_linear_speedup_algebra({n}, Ts));
+           std::vector<double> Ts, below;
+           for (double T : {1.0, 1e2, 1e3, 1e4, 1e6, 1e9, 1e12}) (T >= double(n) * n ? Ts : below).push_back(T);
+           append(all, with_evidence(check_linear_speedup_algebra({n}, Ts), Evidence::Structural, why));
+           for (const auto& r : check_linear_speedup_algebra({n}, below))
+             all.push_back(not_applicable(r.label, r.equation, r.kind,
+                                          r.witness + ": premise T >= n^2 false; " + to_string(r.verdict) + " (ratio " +
+                                              format_value(r.ratio) + ")",
+                                          r.lhs, r.rhs));
          }
          return all;
        }},

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include "mdnpg/proofs_checks/checks.hpp"
@@ -14,6 +15,10 @@ CheckSummary summarize(const std::vector<CheckResult>& results) {
   bool inconclusive = false;
   for (const auto& r : results) {
     ++s.evaluated;
+    if (r.verdict != Verdict::NotApplicable) ++s.by_evidence[static_cast<int>(r.evidence)];
+    if (r.evidence != Evidence::Independent && !r.evidence_note.empty() &&
+        std::find(s.evidence_notes.begin(), s.evidence_notes.end(), r.evidence_note) == s.evidence_notes.end())
+      s.evidence_notes.push_back(r.evidence_note);
     if (r.verdict == Verdict::Fails) ++s.violations;
     if (r.verdict == Verdict::Inconclusive) inconclusive = true;
     const double score =
@@ -25,6 +30,11 @@ CheckSummary summarize(const std::vector<CheckResult>& results) {
   }
   // A failure anywhere fails the statement; otherwise one undecided [MC] comparison leaves the
   // statement undecided, whatever the worst ratio's case says.
+  for (auto e : {Evidence::Independent, Evidence::Condition, Evidence::Structural, Evidence::Consistency})
+    if (s.evaluations(e) > 0) {
+      s.support = e;
+      break;
+    }
   s.verdict = s.violations > 0 ? Verdict::Fails : inconclusive ? Verdict::Inconclusive : s.worst.verdict;
   return s;
 }

@@ -115,6 +115,10 @@ ReportData load_report(const std::string& in_dir) {
   const auto rate_theorem =
       load_rate(dir, "rate-theorem/rate.json",
                 {"Rate study with the Theorem's own constants (mdnpg rate --schedule theorem)", "theorem_"}, d);
+  const auto rate_same = load_rate(
+      dir, "rate-same-model/rate.json",
+      {"Rate study on identical tasks (mdnpg rate --same-model): the slope in n is the speedup alone", "same_model_"},
+      d);
   json check;
   if (fs::exists(dir / "check.json")) {
     check = detail::parse_file(dir / "check.json", "check.json");
@@ -123,7 +127,7 @@ ReportData load_report(const std::string& in_dir) {
   }
   if (rate || rate_theorem || !check.is_null()) {
     auto ov = detail::overview_blocks(rate ? &*rate : nullptr, rate_theorem ? &*rate_theorem : nullptr,
-                                      check.is_null() ? nullptr : &check);
+                                      rate_same ? &*rate_same : nullptr, check.is_null() ? nullptr : &check);
     d.blocks.insert(d.blocks.begin(), ov.begin(), ov.end());
   }
   if (fs::is_directory(dir / "experiments")) load_generic_folder(dir, "experiments", "Experiments", false, d);

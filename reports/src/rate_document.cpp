@@ -175,6 +175,39 @@ RateFisherRecord fisher_from_json(const Reader& r, const json& j, const std::str
   return f;
 }
 
+RateControlsRecord controls_from_json(const Reader& r, const json& j, const std::string& p) {
+  if (!j.is_object()) r.fail(p, j, "an object");
+  RateControlsRecord c;
+  c.lambda = r.number_at(j, p, "lambda");
+  c.c_eta = r.number_at(j, p, "c_eta");
+  c.sigma = r.number_at(j, p, "sigma");
+  c.summary = r.str(j, p, "summary");
+  const auto& cs = r.array(j, p, "controls");
+  for (std::size_t k = 0; k < cs.size(); ++k) {
+    const std::string q = p + "/controls/" + std::to_string(k);
+    if (!cs[k].is_object()) r.fail(q, cs[k], "an object");
+    RateControlRecord x;
+    x.name = r.str(cs[k], q, "name");
+    x.expected_exponent = r.number_at(cs[k], q, "expected_exponent");
+    x.slope = r.number_at(cs[k], q, "slope");
+    x.ci_low = r.number_at(cs[k], q, "ci_low");
+    x.ci_high = r.number_at(cs[k], q, "ci_high");
+    x.per_seed_slopes = r.numbers(cs[k], q, "per_seed_slopes");
+    x.verdict = r.str(cs[k], q, "verdict");
+    x.passed = r.flag(cs[k], q, "passed");
+    x.seeds_needed = r.integer(cs[k], q, "seeds_needed");
+    c.controls.push_back(std::move(x));
+  }
+  const auto& ps = r.array(j, p, "power");
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    const std::string q = p + "/power/" + std::to_string(k);
+    if (!ps[k].is_object()) r.fail(q, ps[k], "an object");
+    c.power.push_back(
+        {r.str(ps[k], q, "fit"), r.number_at(ps[k], q, "per_seed_sd"), r.integer(ps[k], q, "seeds_needed")});
+  }
+  return c;
+}
+
 RateTheoremSummaryRecord theorem_summary_from_json(const Reader& r, const json& j, const std::string& p) {
   if (!j.is_object()) r.fail(p, j, "an object");
   RateTheoremSummaryRecord t;
@@ -235,6 +268,27 @@ json to_json(const RateDocument& d) {
   j["fisher"] = to_json(d.fisher);
   j["fisher_final"] = to_json(d.fisher_final);
   if (d.theorem) j["theorem"] = to_json(*d.theorem);
+  if (d.controls) {
+    json c = {{"lambda", number(d.controls->lambda)},
+              {"c_eta", number(d.controls->c_eta)},
+              {"sigma", number(d.controls->sigma)},
+              {"summary", d.controls->summary},
+              {"controls", json::array()},
+              {"power", json::array()}};
+    for (const auto& x : d.controls->controls)
+      c["controls"].push_back({{"name", x.name},
+                               {"expected_exponent", number(x.expected_exponent)},
+                               {"slope", number(x.slope)},
+                               {"ci_low", number(x.ci_low)},
+                               {"ci_high", number(x.ci_high)},
+                               {"per_seed_slopes", numbers(x.per_seed_slopes)},
+                               {"verdict", x.verdict},
+                               {"passed", x.passed},
+                               {"seeds_needed", x.seeds_needed}});
+    for (const auto& x : d.controls->power)
+      c["power"].push_back({{"fit", x.fit}, {"per_seed_sd", number(x.per_seed_sd)}, {"seeds_needed", x.seeds_needed}});
+    j["controls"] = std::move(c);
+  }
   return j;
 }
 
@@ -258,6 +312,7 @@ RateDocument rate_document_from_json(const json& j, const std::string& file) {
   d.fisher = fisher_from_json(r, r.at(j, "", "fisher"), "/fisher");
   d.fisher_final = fisher_from_json(r, r.at(j, "", "fisher_final"), "/fisher_final");
   if (j.contains("theorem")) d.theorem = theorem_summary_from_json(r, j.at("theorem"), "/theorem");
+  if (j.contains("controls")) d.controls = controls_from_json(r, j.at("controls"), "/controls");
   return d;
 }
 

@@ -60,6 +60,23 @@ std::string counts_text(std::size_t statements, std::map<std::string, std::map<s
   }
   return summary;
 }
+
+/// The verdicts counted by the evidence they rest on: only independent evidence is support.
+std::string support_text(std::map<std::string, std::map<std::string, int>>& counts) {
+  std::string text = "By the evidence each verdict rests on (proofs_checks/README.md, evidence classes):";
+  const std::pair<const char*, const char*> classes[] = {
+      {"independent", "independent (two routes sharing no code below the statement; the only support)"},
+      {"condition", "condition (arithmetic on parameters)"},
+      {"structural", "structural only (cannot fail at these constants; not support)"},
+      {"consistency", "consistency only (one route on both sides; not support)"},
+      {"unrecorded", "evidence not recorded (a check.json from before the evidence classes)"}};
+  for (const auto& [cls, meaning] : classes) {
+    if (!counts.count(cls)) continue;
+    text += std::string(" ") + meaning + ":";
+    for (const auto& [v, c] : counts[cls]) text += " " + std::to_string(c) + " " + v + ";";
+  }
+  return text;
+}
 }  // namespace
 
 std::string witness_anchor(std::size_t k) { return "witness-" + std::to_string(k + 1); }
@@ -73,13 +90,13 @@ void check_blocks(const json& j, const std::string& file, std::vector<Block>& bl
   tb.kind = Block::Kind::Table;
   tb.table.id = "checks";
   tb.table.title = "Statements: verdict, worst ratio lhs/rhs and a link to the witness of the worst case";
-  tb.table.columns = {"label", "role", "kind", "verdict", "worst ratio", "witness", "reference"};
-  tb.table.link_column = 5;
+  tb.table.columns = {"label", "role", "kind", "verdict", "evidence", "worst ratio", "witness", "reference"};
+  tb.table.link_column = 6;
   std::vector<Block> witnesses;
   // Counted per role (claim of the paper / condition on the suite's parameters / informative
   // evaluation outside a condition), as `mdnpg check` prints them: a failed condition is not a
   // finding about the paper.
-  std::map<std::string, std::map<std::string, int>> counts;
+  std::map<std::string, std::map<std::string, int>> counts, by_support;
   for (std::size_t k = 0; k < st.size(); ++k) {
     const std::string p = "/statements/" + std::to_string(k);
     const auto& s = st[k];
@@ -87,9 +104,13 @@ void check_blocks(const json& j, const std::string& file, std::vector<Block>& bl
     const std::string verdict = r.str(s, p, "verdict");
     const std::string role = s.contains("role") ? r.str(s, p, "role") : "claim";
     ++counts[role][verdict];
+    // The class of evidence the verdict rests on (mdnpg check's "support"; files written before
+    // the evidence classes have none: "unrecorded").
+    const std::string support = s.contains("support") ? r.str(s, p, "support") : "unrecorded";
+    ++by_support[support][verdict];
     const double ratio = s.contains("worst_ratio") ? r.number(s.at("worst_ratio"), p + "/worst_ratio") : kNaN;
     const std::string anchor = witness_anchor(k);
-    tb.table.rows.push_back({label, role, r.str(s, p, "kind", false), verdict, fmt(ratio),
+    tb.table.rows.push_back({label, role, r.str(s, p, "kind", false), verdict, support, fmt(ratio),
                              s.contains("error") ? "error" : "witness", r.str(s, p, "reference", false)});
     tb.table.link_targets.push_back(anchor);
     Block w = paragraph(witness_text(r, s, p, label, verdict, ratio));
@@ -97,6 +118,7 @@ void check_blocks(const json& j, const std::string& file, std::vector<Block>& bl
     witnesses.push_back(std::move(w));
   }
   blocks.push_back(paragraph(counts_text(st.size(), counts)));
+  blocks.push_back(paragraph(support_text(by_support)));
   blocks.push_back(tb);
   blocks.push_back(heading("Witnesses of the checks"));
   blocks.push_back(

@@ -266,6 +266,40 @@ Block fits_table(const RateData& d, const RateSection& section) {
                              f.verdict});
   return tb;
 }
+
+/// The controls with known rates and the power analysis (verify/rate_controls.hpp).
+void controls_blocks(const RateControlsRecord& c, const RateSection& section, std::vector<Block>& blocks) {
+  blocks.push_back(paragraph(
+      "Controls with known rates: noisy gradient ascent on the entropy-regularized objective J = V + " + fmt(c.lambda) +
+      " G of the study's Garnet, exact gradient plus N(0, sigma_T^2 I) noise, eta = " + fmt(c.c_eta) +
+      " T^(-1/3), from the maximizer of J (so the measured (1/(T+1)) sum_t ||grad J(theta^t)||^2 is the noise floor "
+      "alone): sigma_T = " +
+      fmt(c.sigma) + " gives the rate T^(-1/3), sigma_T = " + fmt(c.sigma) +
+      " T^(-1/6) the rate T^(-2/3). On the study's T grid and seeds the fit must reject -2/3 for the first and not "
+      "for the second. Result: " +
+      c.summary + "."));
+  Block tb;
+  tb.kind = Block::Kind::Table;
+  tb.table.id = section.prefix + "rate_controls";
+  tb.table.title =
+      "Controls with known rates: slope in T (95% Student-t CI over seeds) and the seeds their spread "
+      "needs to separate -1/3 from -2/3";
+  tb.table.columns = {"control", "known rate", "slope", "95% CI", "verdict", "seeds needed"};
+  for (const auto& x : c.controls)
+    tb.table.rows.push_back({x.name, fmt(x.expected_exponent), fmt(x.slope),
+                             "[" + fmt(x.ci_low) + ", " + fmt(x.ci_high) + "]", x.verdict,
+                             std::to_string(x.seeds_needed)});
+  blocks.push_back(tb);
+  Block pw;
+  pw.kind = Block::Kind::Table;
+  pw.table.id = section.prefix + "rate_power";
+  pw.table.title =
+      "Power analysis of the study's nT fits: the per-seed slope spread and the seeds it needs for a 95% "
+      "CI of half-width < 1/6 (half the gap between -1/3 and -2/3)";
+  pw.table.columns = {"fit", "per-seed sd", "seeds needed"};
+  for (const auto& x : c.power) pw.table.rows.push_back({x.fit, fmt(x.per_seed_sd), std::to_string(x.seeds_needed)});
+  blocks.push_back(pw);
+}
 }  // namespace
 
 void rate_blocks(const RateDocument& doc, const RateSection& section, std::vector<Block>& blocks) {
@@ -313,6 +347,7 @@ void rate_blocks(const RateDocument& doc, const RateSection& section, std::vecto
   blocks.push_back(
       fisher_block(doc.fisher_final, section.prefix + "rate_fisher_final", "its final iterate theta^{T+1}", true));
   blocks.push_back(fits_table(d, section));
+  if (doc.controls) controls_blocks(*doc.controls, section, blocks);
 }
 
 }  // namespace mdnpg::reports::detail

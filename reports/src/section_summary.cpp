@@ -70,7 +70,22 @@ void claims_overview(const json& check, std::vector<Block>& out) {
 }
 }  // namespace
 
-std::vector<Block> overview_blocks(const RateDocument* rate, const RateDocument* rate_theorem, const json* check) {
+/// The slopes in n of the identical-task study (the speedup alone), one sentence.
+std::string same_model_text(const RateDocument& same) {
+  std::string s;
+  for (const auto& f : same.fits) {
+    if (f.kind != "n") continue;
+    s += (s.empty() ? "" : "; ") + f.algorithm + " " + f.topology + " at T = " + std::to_string(f.fixed) + ": " +
+         fmt(f.slope) + " [" + fmt(f.ci_low) + ", " + fmt(f.ci_high) + "], " + f.verdict;
+  }
+  return s.empty() ? std::string()
+                   : "On identical tasks (V independent of n, so a slope in n is the speedup alone; "
+                     "claimed: n^(-2/3) at fixed T): " +
+                         s + ".";
+}
+
+std::vector<Block> overview_blocks(const RateDocument* rate, const RateDocument* rate_theorem,
+                                   const RateDocument* rate_same_model, const json* check) {
   std::vector<Block> out;
   out.push_back(heading("Summary"));
   bool n_slopes_mix_objective = false;
@@ -78,6 +93,11 @@ std::vector<Block> overview_blocks(const RateDocument* rate, const RateDocument*
   if (!tb.table.rows.empty()) out.push_back(tb);
   if (rate_theorem != nullptr && rate_theorem->theorem)
     out.push_back(paragraph("With the Theorem's own constants: " + rate_theorem->theorem->summary + "."));
+  if (rate_same_model != nullptr) {
+    const std::string same = same_model_text(*rate_same_model);
+    if (!same.empty()) out.push_back(paragraph(same));
+  }
+  if (rate != nullptr && rate->controls) out.push_back(paragraph("Rate controls: " + rate->controls->summary + "."));
   if (n_slopes_mix_objective)
     out.push_back(
         paragraph("Slopes in n (tables below) are measured on multi-task models whose averaged objective V = (1/n) "

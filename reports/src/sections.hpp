@@ -46,7 +46,7 @@ std::string witness_anchor(std::size_t k);
 /// The report's first section, from the documents already read (null: absent) and check.json
 /// already validated by check_blocks.
 std::vector<Block> overview_blocks(const RateDocument* rate, const RateDocument* rate_theorem,
-                                   const nlohmann::json* check);
+                                   const RateDocument* rate_same_model, const nlohmann::json* check);
 
 /// One generic document (figure, table or heat map) at JSON pointer `path` of `file`; `names`
 /// holds the figure stems used so far (duplicates get a suffix).

@@ -28,8 +28,16 @@ check("rate.json and rate.csv written", all(os.path.exists(os.path.join(study, f
 fit_lines = [l for l in out.splitlines() if " slope in " in l]
 rate = json.loads(read(os.path.join(study, "rate.json")))
 check("one printed line per fit", len(fit_lines) == len(rate["fits"]) > 0, out[:500])
-check("every fit has a verdict", all(f["verdict"] in ("consistent", "inconclusive", "slower than claimed") for f in rate["fits"]),
-      str([f["verdict"] for f in rate["fits"]]))
+NO_VERDICT = "no verdict (the claim is MDNPG's; slope and CI only)"
+check("every MDNPG fit has a verdict, every baseline fit none (the claim is MDNPG's)",
+      all(f["verdict"] in ("consistent", "inconclusive", "slower than claimed") if f["algorithm"] == "mdnpg"
+          else f["verdict"] == NO_VERDICT for f in rate["fits"]),
+      str([(f["algorithm"], f["verdict"]) for f in rate["fits"]]))
+check("rate.json has the controls with known rates and a power analysis per nT fit",
+      len(rate["controls"]["controls"]) == 2 and
+      len(rate["controls"]["power"]) == sum(1 for f in rate["fits"] if f["kind"] == "nT") and
+      all(isinstance(c["passed"], bool) and c["seeds_needed"] >= 2 for c in rate["controls"]["controls"]),
+      str(rate.get("controls"))[:500])
 check("quick study: all three algorithms on ring and complete",
       {c["algorithm"] for c in rate["cells"]} == {"mdnpg", "mdpgt", "decentralized-pg"}
       and {c["topology"] for c in rate["cells"]} == {"single", "ring", "complete"}, str(rate["study"]))

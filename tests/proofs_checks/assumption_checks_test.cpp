@@ -220,9 +220,12 @@ TEST(AssumptionChecks, Assumption5PathLocalHoldsGlobalSupIsInfinite) {
   const auto path = sum(res, "path:");
   EXPECT_EQ(path.violations, 0);
   EXPECT_NEAR(path.worst_ratio, 1.0, 1e-9);  // W_omega_path is the max of the same pairs: tight by definition
+  EXPECT_EQ(path.evaluations(Evidence::Consistency), path.evaluated);  // so it is not support
   const auto& g = res.back();
   EXPECT_EQ(g.verdict, Verdict::Fails) << g.witness;
-  EXPECT_NE(g.witness.find("increasing without bound"), std::string::npos) << g.witness;
+  EXPECT_EQ(g.evidence, Evidence::Independent);
+  EXPECT_NE(g.witness.find("it passes every finite W"), std::string::npos) << g.witness;
+  EXPECT_GE(g.lhs, 2 * c.W_omega_path);  // the certified bound, at the s where it passes 2 W
   std::cout << "assumption 5 global witness: " << g.witness << "\n";
   // The exact Var by B7 equals the enumeration's (independent route).
   const auto& par = *r.models.parametrization;
@@ -232,6 +235,37 @@ TEST(AssumptionChecks, Assumption5PathLocalHoldsGlobalSupIsInfinite) {
   const tabular::SoftmaxPolicy<double> p(r.models.parametrization, th), q(r.models.parametrization, tt);
   const auto en = tabular::enumerate_trajectories(r.models.mdps[0], p, req, &q);
   EXPECT_NEAR(omega_variance(r.models.mdps[0], par, th, tt), en.omega_moments[0] - 1, 1e-12 * en.omega_moments[0]);
+}
+
+// The certified lower bound of the global part is below the exact E[omega^2] of an independent
+// route (enumeration of every trajectory) at random pairs and along the check's direction, and it
+// grows without bound along it. Negative control: one decision too many overshoots the enumeration
+// (the bound is tight enough to tell the decision count).
+TEST(AssumptionChecks, Assumption5CertifiedLowerBoundIsBelowTheEnumeratedMoment) {
+  const auto& r = run();
+  const auto& mdp = r.models.mdps[0];
+  const auto& par = *r.models.parametrization;
+  tabular::EnumerationRequest req;
+  req.omega_powers = {2.0};
+  auto enumerated = [&](const std::vector<double>& th, const std::vector<double>& tt) {
+    const tabular::SoftmaxPolicy<double> p(r.models.parametrization, th), q(r.models.parametrization, tt);
+    return tabular::enumerate_trajectories(mdp, p, req, &q).omega_moments[0];
+  };
+  // exp of a sum of 2 H logs: relative rounding 4 H u (plus the enumeration's sum over at most
+  // (S A)^H trajectories: 2 H u per term); 1e-12 covers both for H = 4 with room.
+  for (int k = 0; k < 4; ++k) {
+    const auto th = test::random_theta(50 + k, 6), tt = test::random_theta(60 + k, 6);
+    const double lb = std::exp(log_omega_second_moment_lower_bound(par, th, tt, mdp.horizon()));
+    EXPECT_LE(lb, enumerated(th, tt) * (1 + 1e-12)) << k;
+  }
+  const auto base = test::random_theta(3, 6);
+  std::vector<double> th = base;
+  for (int x = 0; x < par.num_states(); ++x) th[static_cast<std::size_t>(x * par.num_actions())] -= 8.0;
+  const double lb = std::exp(log_omega_second_moment_lower_bound(par, th, base, mdp.horizon()));
+  const double m2 = enumerated(th, base);
+  EXPECT_LE(lb, m2 * (1 + 1e-12));
+  EXPECT_GT(lb, 1e8);  // e^{8 H} scale: the bound itself is unbounded in s
+  EXPECT_GT(std::exp(log_omega_second_moment_lower_bound(par, th, base, mdp.horizon() + 1)), m2);
 }
 
 TEST(AssumptionChecks, Assumption5NegativeControl) {

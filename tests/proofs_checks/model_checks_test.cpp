@@ -210,9 +210,13 @@ TEST(ModelChecksTest, StationaryDistributionIsInvariant) {
 TEST(ModelChecksTest, DiscountedFimAsWrittenIsOffByOneOverOneMinusGamma) {
   const auto pts = tiny_points(kSeed, 3);
   const auto paper = check_discounted_fim(pts, false);
+  // Each point gives: F_disc vs d_rho (one route: consistency), F_disc vs the Geo mixture and the
+  // Geo mixture vs d_rho (independent routes).
   const auto d_rho = summary_of(paper, "E[sum_h gamma^h psi psi^T] = E_{s~d_rho}");
-  EXPECT_EQ(d_rho.evaluated, 3);
-  EXPECT_EQ(d_rho.violations, 3);  // the finding
+  EXPECT_EQ(d_rho.evaluated, 6);
+  EXPECT_EQ(d_rho.violations, 6);  // the finding, on both routes
+  EXPECT_EQ(d_rho.evaluations(Evidence::Consistency), 3);
+  EXPECT_EQ(d_rho.evaluations(Evidence::Independent), 3);  // the Geo route: the finding's support
   EXPECT_NE(d_rho.worst.witness.find("= 10.0000000000000"), std::string::npos)
       << d_rho.worst.witness;  // ratio 1/(1-0.9)
   const auto geo = summary_of(paper, "E[sum_h gamma^h psi psi^T] = E_{H~Geo");
@@ -220,6 +224,8 @@ TEST(ModelChecksTest, DiscountedFimAsWrittenIsOffByOneOverOneMinusGamma) {
   EXPECT_EQ(geo.violations, 0) << geo.worst.witness;
   const auto corrected = summarize(check_discounted_fim(pts, true));
   EXPECT_EQ(corrected.violations, 0) << corrected.worst.witness;
+  EXPECT_EQ(corrected.evaluations(Evidence::Independent), 3);  // rebuilt on the Geo route
+  EXPECT_EQ(corrected.support, Evidence::Independent);
 }
 
 TEST(ModelChecksTest, LemmaFimBlockDiagonalForTheProductPolicyOnly) {

@@ -236,8 +236,12 @@ TEST(RateStudy, CellsAndFits) {
   EXPECT_EQ(res.fits.size(), 2u * (1 + 2 + 2));
   for (const auto& f : res.fits) {
     EXPECT_EQ(f.estimate.seeds, 2);
-    EXPECT_TRUE(f.verdict == "consistent" || f.verdict == "inconclusive" || f.verdict == "slower than claimed")
-        << f.describe();
+    if (f.algorithm == RateAlgorithm::Mdnpg) {
+      EXPECT_TRUE(f.verdict == "consistent" || f.verdict == "inconclusive" || f.verdict == "slower than claimed")
+          << f.describe();
+    } else {
+      EXPECT_EQ(f.verdict, kNoVerdict) << f.describe();  // the claim is MDNPG's
+    }
     EXPECT_LE(f.estimate.ci_low, f.estimate.slope);
   }
   fs::remove_all(dir);

@@ -95,7 +95,59 @@ json statement_json(const Statement& s, const CheckSummary& sum, const std::stri
             {"ci_high", number(sum.worst.ci_high)},
             {"samples", sum.worst.samples},
             {"witness", sum.worst.witness}}},
-          {"rerun", rerun}};
+          {"rerun", rerun},
+          {"support", to_string(sum.support)},
+          {"evidence",
+           {{"independent", sum.evaluations(Evidence::Independent)},
+            {"consistency", sum.evaluations(Evidence::Consistency)},
+            {"structural", sum.evaluations(Evidence::Structural)},
+            {"condition", sum.evaluations(Evidence::Condition)}}},
+          {"evidence_notes", sum.evidence_notes}};
+}
+
+/// The evidence classes in the order the summary prints them, with what each means.
+constexpr std::pair<const char*, const char*> kEvidenceMeanings[] = {
+    {"independent", "independent evidence (two routes sharing no code below the statement): the only support"},
+    {"condition", "condition evidence (arithmetic on parameters)"},
+    {"structural", "structural only (cannot fail at these constants; not counted as support)"},
+    {"consistency", "consistency only (one route on both sides; not counted as support)"}};
+
+using VerdictCounts = std::map<std::string, std::map<std::string, int>>;  // class -> verdict -> count
+
+/// The summary's lines after "summary: N statements ...": verdicts per role, then per evidence class.
+std::string summary_lines(VerdictCounts& by_role, VerdictCounts& by_support, int errors) {
+  std::ostringstream text;
+  const std::pair<const char*, const char*> roles[] = {
+      {"claim", "claims of the paper (a failure is a finding about the paper)"},
+      {"condition", "conditions of results on the suite's parameters (a failure: the run is outside the result)"},
+      {"informative", "bounds evaluated outside their conditions (not claimed by the paper)"}};
+  for (const auto& [role, meaning] : roles) {
+    if (!by_role.count(role)) continue;
+    text << "\n  " << meaning << ":";
+    for (const auto& [v, k] : by_role[role]) text << " " << k << " " << v << ";";
+  }
+  text << "\n  the evidence each verdict rests on:";
+  for (const auto& [cls, meaning] : kEvidenceMeanings) {
+    if (!by_support.count(cls)) continue;
+    text << "\n    " << meaning << ":";
+    for (const auto& [v, k] : by_support[cls]) text << " " << k << " " << v << ";";
+  }
+  text << "\n  " << errors << " could not be computed\n";
+  return text.str();
+}
+
+/// The JSON summary: the counts per role (the keys of before) and per evidence class, and the
+/// statements that hold (holds, tight, vacuous) on independent evidence.
+json summary_json(int count, int errors, const VerdictCounts& by_role, const VerdictCounts& by_support) {
+  int supported = 0;
+  if (by_support.count("independent"))
+    for (const char* v : {"holds", "tight", "vacuous"})
+      if (by_support.at("independent").count(v)) supported += by_support.at("independent").at(v);
+  return {{"statements", count},
+          {"errors", errors},
+          {"by_role", by_role},
+          {"by_support", by_support},
+          {"supported_independently", supported}};
 }
 
 /// The input flags given, as shell words, for the rerun commands (" --models 'my list.json' --matrix W.json").
@@ -163,9 +215,9 @@ Command make_check_command() {
     std::ostringstream text, csv;
     csv << "label,role,kind,verdict,evaluated,violations,worst_ratio,worst_lhs,worst_rhs,slack,tolerance,ci_low,ci_"
            "high,samples,"
-           "reference,witness\n";
+           "reference,witness,support,independent,consistency,structural,condition\n";
     int count = 0, errors = 0;
-    std::map<std::string, std::map<std::string, int>> by_role;  // role -> verdict -> count
+    VerdictCounts by_role, by_support;  // role / evidence class -> verdict -> count
     text << std::left;
     for (const auto& s : statements()) {
       if (!only.empty() && s.label != only) continue;
@@ -183,6 +235,7 @@ Command make_check_command() {
       if (sum.evaluated == 0) sum.label = s.label;
       const std::string verdict = sum.evaluated == 0 ? "not applicable" : to_string(sum.verdict);
       ++by_role[to_string(role_of(s))][verdict];
+      ++by_support[to_string(sum.support)][verdict];
       text << std::setw(40) << s.label << ' ' << std::setw(15) << verdict << " worst ratio " << std::setw(12)
            << sum.worst_ratio;
       if (sum.kind == CheckKind::MonteCarloInequality)
@@ -195,7 +248,10 @@ Command make_check_command() {
           << csv_field(verdict) << ',' << sum.evaluated << ',' << sum.violations << ',' << std::setprecision(17)
           << sum.worst_ratio << ',' << sum.worst.lhs << ',' << sum.worst.rhs << ',' << sum.worst.slack << ','
           << sum.worst.tolerance << ',' << sum.worst.ci_low << ',' << sum.worst.ci_high << ',' << sum.worst.samples
-          << ',' << csv_field(s.reference) << ',' << csv_field(sum.worst.witness) << "\n";
+          << ',' << csv_field(s.reference) << ',' << csv_field(sum.worst.witness) << ','
+          << csv_field(to_string(sum.support)) << ',' << sum.evaluations(Evidence::Independent) << ','
+          << sum.evaluations(Evidence::Consistency) << ',' << sum.evaluations(Evidence::Structural) << ','
+          << sum.evaluations(Evidence::Condition) << "\n";
     }
     j["constants"] = json::array();
     for (const auto& r : ctx.runs) {
@@ -211,17 +267,8 @@ Command make_check_command() {
     }
     text << "summary: " << count << " statements on " << ctx.runs.size() << " runs and " << ctx.ensembles.size()
          << " ensembles.";
-    const std::pair<const char*, const char*> roles[] = {
-        {"claim", "claims of the paper (a failure is a finding about the paper)"},
-        {"condition", "conditions of results on the suite's parameters (a failure: the run is outside the result)"},
-        {"informative", "bounds evaluated outside their conditions (not claimed by the paper)"}};
-    for (const auto& [role, meaning] : roles) {
-      if (!by_role.count(role)) continue;
-      text << "\n  " << meaning << ":";
-      for (const auto& [v, k] : by_role[role]) text << " " << k << " " << v << ";";
-    }
-    text << "\n  " << errors << " could not be computed\n";
-    j["summary"] = {{"statements", count}, {"errors", errors}, {"by_role", by_role}};
+    text << summary_lines(by_role, by_support, errors);
+    j["summary"] = summary_json(count, errors, by_role, by_support);
     std::vector<std::pair<std::string, std::string>> files;
     j["spec"] = make_spec("check", args);  // mdnpg check --spec this-file reruns it
     if (!json_file.empty()) files.emplace_back(json_file, j.dump(1) + "\n");

@@ -3,6 +3,9 @@
 //   2. mdnpg rate (default study)        -> DIR/rate.json, DIR/rate.csv, DIR/cells/  (the O((nT)^-2/3) rate)
 //   2b. mdnpg rate --schedule theorem    -> DIR/rate-theorem/  (the same with the Theorem's own constants,
 //                                           W_omega = 0; mdnpg, ring, n in {1,2,4}, T in {10,100,1000}, 3 seeds)
+//   2c. mdnpg rate --same-model          -> DIR/rate-same-model/  (identical tasks, so the slope in n is the
+//                                           speedup alone: mdnpg, ring and complete, n in {1,2,4,8},
+//                                           T in {100,1000}, 4 seeds)
 //   3. mdnpg experiments --size reduced  -> DIR/experiments/*.json          (the paper's experiments)
 //   4. mdnpg report --in DIR             -> DIR/report/report.html, report.md, figures/
 // Each step is the subcommand itself (same options, same files), so a step can be rerun alone;
@@ -55,12 +58,16 @@ Command make_verify_command() {
          {"--out", dir + "/rate-theorem", "--schedule", "theorem", "--algorithms", "mdnpg", "--topologies", "ring",
           "--agents", "1,2,4", "--iterations", quick ? "10,100" : "10,100,1000", "--seeds", quick ? "2" : "3",
           "--root-seed", s, "--threads", th}},
+        {make_rate_command(),
+         {"--out", dir + "/rate-same-model", "--same-model", "--algorithms", "mdnpg", "--topologies", "ring,complete",
+          "--agents", quick ? "1,2,4" : "1,2,4,8", "--iterations", quick ? "10,100" : "100,1000", "--seeds",
+          quick ? "2" : "4", "--root-seed", s, "--threads", th}},
         {make_experiments_command(), {"--out", dir, "--root-seed", s, "--threads", th}},
         {make_report_command(), {"--in", dir, "--out", dir + "/report"}},
     };
     if (quick) {
       steps[1].args.push_back("--quick");
-      for (const char* a : {"--seeds", "2", "--iterations", "6"}) steps[3].args.push_back(a);
+      for (const char* a : {"--seeds", "2", "--iterations", "6"}) steps[4].args.push_back(a);
     }
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);

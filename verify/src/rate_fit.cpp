@@ -112,7 +112,9 @@ void add_fit(const RateStudyOptions& o, const std::vector<const CellResult*>& mi
   f.points = static_cast<int>(per_seed[0].first.size());
   try {
     f.estimate = estimate_slope(per_seed);
-    f.verdict = slope_verdict(f.estimate);
+    // Verdict words only for the algorithm whose claim the -2/3 is (the Remark after Corollary
+    // `corollary` is about MDNPG); the baselines get their slope and CI.
+    f.verdict = a == RateAlgorithm::Mdnpg ? slope_verdict(f.estimate) : std::string(kNoVerdict);
   } catch (const std::invalid_argument&) {  // a non-finite or zero measured value
     f.estimate.slope = f.estimate.ci_low = f.estimate.ci_high = std::numeric_limits<double>::quiet_NaN();
     f.estimate.seeds = o.seeds;

@@ -153,6 +153,24 @@ reports::RateDocument rate_document(const RateStudyOptions& o, const RateStudyRe
   d.fisher_final = {r.fisher.cell.id(), "theta_0^{T+1}, agent 0's final iterate", r.fisher.matrix_final,
                     r.fisher.max_abs_final};
   if (o.schedule == RateScheduleKind::Theorem) d.theorem = theorem_record(r.cells);
+  if (!r.controls.empty()) {
+    reports::RateControlsRecord c;
+    const RateControlOptions co;
+    c.lambda = co.lambda;
+    c.c_eta = co.c_eta;
+    c.sigma = co.sigma;
+    c.summary = power_summary(r.controls);
+    for (const auto& x : r.controls)
+      c.controls.push_back({x.kind.name, x.kind.expected_exponent, x.estimate.slope, x.estimate.ci_low,
+                            x.estimate.ci_high, x.estimate.per_seed_slopes, x.verdict, x.passed, x.seeds_needed});
+    // The power analysis of the study's own nT fits: the seeds their measured spread needs.
+    for (const auto& f : r.fits) {
+      if (f.kind != "nT") continue;
+      const double sd = per_seed_sd(f.estimate);
+      c.power.push_back({to_string(f.algorithm) + " " + f.topology, sd, std::isfinite(sd) ? seeds_to_separate(sd) : 0});
+    }
+    d.controls = std::move(c);
+  }
   return d;
 }
 

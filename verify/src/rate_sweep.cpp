@@ -147,6 +147,7 @@ RateStudyResult run_rate_study(const RateStudyOptions& o, const std::string& out
     if (procs.rank() != 0) return out;  // rank 0 fits and writes
     out.fits = fit_rates(o, out.cells);
     out.fisher = fisher_at_end(o, fisher_cell(cells));
+    out.controls = run_rate_controls(o);
     return out;
   }
   std::vector<CellResult> results(cells.size());
@@ -179,6 +180,7 @@ RateStudyResult run_rate_study(const RateStudyOptions& o, const std::string& out
   out.cells = std::move(results);
   out.fits = fit_rates(o, out.cells);
   out.fisher = fisher_at_end(o, fisher_cell(cells));
+  out.controls = run_rate_controls(o);
   return out;
 }
 

@@ -104,6 +104,14 @@ std::vector<CheckResult> check_assumption_1(const RunInstance& r, const PaperCon
 /// Exact Var_{tau ~ p(.|theta)}(p(tau|theta~)/p(tau|theta)) = E[omega^2] - 1 (B7).
 double omega_variance(const tabular::TabularMdp& mdp, const tabular::SoftmaxParametrization& par,
                       const std::vector<double>& theta_sampling, const std::vector<double>& theta_tilde);
+/// log of a certified lower bound of E_{tau~p(.|theta_sampling)}[omega^2], omega = p(tau|theta_tilde)
+/// / p(tau|theta_sampling), over `decisions` decisions: the trajectories that take action 0 at every
+/// decision contribute at least c^decisions with c = min_x pi_tilde(0|x)^2 / pi_sampling(0|x)
+/// (the transitions under action 0 sum to 1 over next states). A closed form from the two policy
+/// tables, sharing nothing with importance_weight_moment's DP (`assumption 5`'s global part).
+double log_omega_second_moment_lower_bound(const tabular::SoftmaxParametrization& par,
+                                           const std::vector<double>& theta_sampling,
+                                           const std::vector<double>& theta_tilde, int decisions);
 /// Path: Var(omega(.|theta_i^t, theta_i^{t+1})) <= W (W = c.W_omega_path, the constant the other
 /// checks use), per agent and t; global: the sequence theta = theta~ + s dir (dir lowers the logit
 /// of action 0 in every state, s = 1, 2, 4, 8) has Var growing without bound, reported as a

@@ -36,8 +36,20 @@ enum class CheckKind { Identity, PathwiseInequality, ConditionalInequality, Mont
 /// neither confirm nor refute the statement (more runs are needed).
 enum class Verdict { Holds, Tight, Vacuous, Fails, NotApplicable, Inconclusive };
 
+/// What kind of evidence one evaluation is (proofs_checks/README.md, "Evidence classes"). Only
+/// Independent evaluations count as support for a statement; a failure fails it whatever its class.
+///   Independent: the two sides come from computations that share no code below the statement's
+///                own arithmetic (two DPs, enumeration against a DP, a closed form against a solver).
+///   Consistency: one route on both sides (the same routine, or two routines built on one shared
+///                step): it can catch a bookkeeping error, not an error of the mathematics.
+///   Structural:  true for every input meeting the premises at these constants (the note says why
+///                and at which threshold it could fail); it cannot fail on this instance.
+///   Condition:   arithmetic on parameters (a step-size condition, a threshold).
+enum class Evidence { Independent, Consistency, Structural, Condition };
+
 const char* to_string(CheckKind k);
 const char* to_string(Verdict v);
+const char* to_string(Evidence e);
 
 struct CheckResult {
   std::string label;     ///< the paper's LaTeX label, e.g. "eqErrorX"
@@ -53,6 +65,8 @@ struct CheckResult {
   /// rhs - lhs over `samples` independent runs (NaN otherwise).
   double ci_low = NAN, ci_high = NAN;
   int samples = 0;
+  Evidence evidence = Evidence::Independent;  ///< see Evidence; check_condition gives Condition
+  std::string evidence_note;  ///< Consistency: the shared route; Structural: why it cannot fail, and where it could
   bool passed() const { return verdict != Verdict::Fails; }
 };
 
@@ -82,6 +96,14 @@ CheckResult check_mean_le(std::string label, std::string equation, const std::ve
 /// when `condition` is true; lhs and rhs are the two sides of the condition as numbers
 /// (lhs <= rhs is the condition), reported with ratio and slack.
 CheckResult check_condition(std::string label, std::string equation, double lhs, double rhs, std::string witness);
+
+/// r demoted to Consistency evidence: `route` names the computation both sides share.
+CheckResult as_consistency(CheckResult r, std::string route);
+/// r marked Structural: `why` says why it holds for every input meeting the premises at these
+/// constants and at which threshold it could fail.
+CheckResult as_structural(CheckResult r, std::string why);
+/// Every result of rs marked with the same class and note.
+std::vector<CheckResult> with_evidence(std::vector<CheckResult> rs, Evidence e, const std::string& note);
 
 /// A NotApplicable result: a hypothesis of the statement is false for this instance, with the
 /// reason in `witness`. lhs and rhs are what the caller could still compute (kept for

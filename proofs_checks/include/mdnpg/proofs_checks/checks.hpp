@@ -22,6 +22,14 @@ struct CheckSummary {
   double worst_ratio = 0;                    ///< max lhs/rhs (inequalities) or max |lhs - rhs| / tolerance (identities)
   CheckResult worst;                         ///< the result with the worst ratio (its witness names t and the instance)
   Verdict verdict = Verdict::NotApplicable;  ///< Fails if any violation, else the worst result's verdict
+  /// Evaluations per evidence class (index: Evidence), NotApplicable ones excluded.
+  int by_evidence[4] = {0, 0, 0, 0};
+  /// The class the verdict rests on: Independent when any evaluation is; otherwise Condition,
+  /// Structural, Consistency, in that order of presence. Only Independent support is counted as
+  /// support by `mdnpg check` and the report.
+  Evidence support = Evidence::Consistency;
+  std::vector<std::string> evidence_notes;  ///< the distinct notes of the non-independent evaluations
+  int evaluations(Evidence e) const { return by_evidence[static_cast<int>(e)]; }
 };
 CheckSummary summarize(const std::vector<CheckResult>& results);
 

@@ -100,6 +100,29 @@ struct RateTheoremSummaryRecord {
   std::string summary;
 };
 
+/// One control with a known rate (verify/rate_controls.hpp).
+struct RateControlRecord {
+  std::string name;
+  double expected_exponent = 0, slope = 0, ci_low = 0, ci_high = 0;
+  std::vector<double> per_seed_slopes;
+  std::string verdict;
+  bool passed = false;
+  int seeds_needed = 0;  ///< seeds its spread needs to separate -1/3 from -2/3 at 95%
+};
+/// The seeds an nT fit of the study needs to separate -1/3 from -2/3 at 95%, from its spread.
+struct RatePowerRecord {
+  std::string fit;  ///< "algorithm topology"
+  double per_seed_sd = 0;
+  int seeds_needed = 0;
+};
+/// The rate controls and the power analysis (verify/rate_controls.hpp).
+struct RateControlsRecord {
+  double lambda = 0, c_eta = 0, sigma = 0;
+  std::vector<RateControlRecord> controls;
+  std::vector<RatePowerRecord> power;
+  std::string summary;
+};
+
 /// rate.json.
 struct RateDocument {
   double claimed_exponent = 0;  ///< -2/3, the Remark after Corollary `corollary`
@@ -109,6 +132,7 @@ struct RateDocument {
   RateFisherRecord fisher;                          ///< F_0 at theta^0 = 0
   RateFisherRecord fisher_final;                    ///< F_0 at agent 0's final iterate theta_0^{T+1}
   std::optional<RateTheoremSummaryRecord> theorem;  ///< theorem schedule only
+  std::optional<RateControlsRecord> controls;       ///< absent in files written before the controls
 };
 
 inline constexpr const char* kRateDocumentKind = "rate-study";

@@ -53,6 +53,9 @@ inline constexpr double kClaimedExponent = -2.0 / 3.0;
 /// The comparisons are exact (no tolerance): the CI itself carries the statistical uncertainty,
 /// and its endpoints are never computed to be exactly -2/3 or 0 except by construction.
 std::string slope_verdict(const SlopeEstimate& e, double claimed = kClaimedExponent);
+/// The verdict of a baseline's fit: the -2/3 is MDNPG's claim (the Remark after Corollary
+/// `corollary`), not theirs, so they get their slope and CI and no verdict word.
+inline constexpr const char* kNoVerdict = "no verdict (the claim is MDNPG's; slope and CI only)";
 
 /// A fit over the cells of one (algorithm, topology): kind "nT" (all n and T), "T" (fixed n =
 /// `fixed`) or "n" (fixed T = `fixed`).

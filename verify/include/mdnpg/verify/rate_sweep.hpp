@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mdnpg/core/processes.hpp"
+#include "mdnpg/verify/rate_controls.hpp"
 #include "mdnpg/verify/rate_fit.hpp"
 
 namespace mdnpg::verify {
@@ -18,6 +19,8 @@ struct RateStudyResult {
   /// F_0 at the end of the first algorithm's cell with the smallest n, the largest T, seed 0
   /// (shown as a heat map by the report).
   FisherSnapshot fisher;
+  /// The controls with known rates (rate_controls.hpp), on the study's T grid and seeds.
+  std::vector<RateControlResult> controls;
   int cells_from_disk = 0;           ///< read back instead of computed
   int cells_recomputed_invalid = 0;  ///< a cell file was present but unreadable or of another study
 };

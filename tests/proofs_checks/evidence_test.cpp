@@ -1,0 +1,131 @@
+// Evidence classes (check_result.hpp Evidence, proofs_checks/README.md): which evaluations count as
+// support, and the statements whose comparisons are demoted at the suite's constants, each with the
+// input that makes the same check independent again (its negative control).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mdnpg/proofs_checks/assumption_checks.hpp"
+#include "mdnpg/proofs_checks/checks.hpp"
+#include "mdnpg/proofs_checks/suite.hpp"
+#include "support/agents.hpp"
+#include "support/graphs.hpp"
+#include "support/models.hpp"
+
+namespace mdnpg::proofs_checks {
+namespace {
+
+RunInstance evidence_run(const Eigen::MatrixXd& W, double damping = 0.1) {
+  core::MdnpgOptions o;
+  o.iterations = 6;
+  o.step_size = 0.05;
+  o.seed = 8;
+  o.preconditioner.damping = damping;
+  return make_run_instance(test::tiny_agent_models(static_cast<int>(W.rows())), W, o, test::random_theta(3, 6),
+                           "tiny ring");
+}
+
+CheckResult holding(Evidence e) {
+  auto r = check_le("x", "x", 1.0, 2.0, 0.0, "w");
+  r.evidence = e;
+  r.evidence_note = e == Evidence::Independent ? "" : to_string(e);
+  return r;
+}
+
+TEST(EvidenceTest, SupportIsIndependentWhenAnyEvaluationIsAndFailuresCountWhateverTheClass) {
+  auto s = summarize({holding(Evidence::Consistency), holding(Evidence::Structural)});
+  EXPECT_EQ(s.support, Evidence::Structural);
+  EXPECT_EQ(s.evaluations(Evidence::Consistency), 1);
+  EXPECT_EQ(s.evidence_notes.size(), 2u);
+  s = summarize({holding(Evidence::Consistency), holding(Evidence::Independent)});
+  EXPECT_EQ(s.support, Evidence::Independent);
+  s = summarize({holding(Evidence::Consistency)});
+  EXPECT_EQ(s.support, Evidence::Consistency);
+  auto bad = as_consistency(check_le("x", "x", 3.0, 2.0, 0.0, "w"), "one route");
+  s = summarize({holding(Evidence::Independent), bad});
+  EXPECT_EQ(s.verdict, Verdict::Fails);  // a one-route failure is still a failure
+  EXPECT_EQ(check_condition("c", "c", 1, 2, "w").evidence, Evidence::Condition);
+  // not applicable results are not evidence of any class
+  s = summarize({not_applicable("x", "x", CheckKind::PathwiseInequality, "premise false")});
+  EXPECT_EQ(s.evaluations(Evidence::Independent), 0);
+}
+
+TEST(EvidenceTest, KeyEqIsStructuralForRowStochasticWAndIndependentOtherwise) {
+  const auto ok = summarize(check_key_eq(evidence_run(test::ring_W(5))));
+  EXPECT_EQ(ok.support, Evidence::Structural);
+  ASSERT_EQ(ok.evidence_notes.size(), 1u);
+  EXPECT_NE(ok.evidence_notes[0].find("W 1 != 1"), std::string::npos);
+  // the input where it can fail: W 1 = 1.05, then the same check is evidence, and fails
+  const auto bad = summarize(check_key_eq(evidence_run(test::ring_W(5) * 1.05)));
+  EXPECT_EQ(bad.support, Evidence::Independent);
+  EXPECT_GT(bad.violations, 0);
+}
+
+TEST(EvidenceTest, EqDIsStructuralAtTheSuitesConstantsAndIsAlsoEvaluatedWhereItCanFail) {
+  const auto r = evidence_run(test::ring_W(5));
+  const auto c = paper_constants(r);
+  ASSERT_GE(c.G * c.G / (2 * c.mu_F * c.mu_F), 1.0);
+  const auto res = check_eq_d(r, c);
+  const auto s = summarize(res);
+  EXPECT_EQ(s.evaluations(Evidence::Structural), static_cast<int>(r.states.size()));
+  EXPECT_EQ(s.evaluations(Evidence::Independent),
+            static_cast<int>(r.states.size()));  // at eps' in (G/sqrt2, G - lambda_max]
+  EXPECT_EQ(s.support, Evidence::Independent);
+  EXPECT_EQ(s.violations, 0) << s.worst.witness;
+  for (const auto& x : res)
+    if (x.evidence == Evidence::Independent) {
+      EXPECT_NE(x.witness.find("re-preconditioned at eps'"), std::string::npos);
+      EXPECT_GT(x.ratio, 0.0);  // the inequality has content there: lhs > 0
+    }
+  // mu_F overstated 100x: the coefficient drops below 1, so nothing is structural, and it fails
+  auto bad = c;
+  bad.mu_F *= 100;
+  const auto b = summarize(check_eq_d(r, bad));
+  EXPECT_EQ(b.evaluations(Evidence::Structural), 0);
+  EXPECT_GT(b.violations, 0);
+}
+
+TEST(EvidenceTest, EigOfHIsStructuralForTabularSoftmaxUntilGFallsBelowOneHalfPlusEps) {
+  const auto r = evidence_run(test::ring_W(5));
+  auto c = paper_constants(r);
+  EXPECT_EQ(summarize(check_eig_of_h(r, c)).support, Evidence::Structural);
+  EXPECT_EQ(summarize(check_fisher_norm_le_G(r, c)).support, Evidence::Structural);
+  c.G = 0.5 + c.mu_F - 1e-3;  // below the structural threshold 1/2 + eps: evidence again
+  EXPECT_EQ(summarize(check_eig_of_h(r, c)).support, Evidence::Independent);
+}
+
+TEST(EvidenceTest, AssumptionFourDampedPartIsStructuralOnlyWhileMuFIsAtMostEps) {
+  const auto r = evidence_run(test::ring_W(5));
+  const double eps = 0.1;
+  auto damped = [&](double mu) {
+    std::vector<CheckResult> out;
+    for (const auto& x : check_assumption_4(r, mu, eps))
+      if (x.equation.find("(damped)") != std::string::npos) out.push_back(x);
+    return summarize(out);
+  };
+  EXPECT_EQ(damped(eps).support, Evidence::Structural);
+  const auto over = damped(2 * eps);  // claims more than F + eps I gives: evidence, and fails
+  EXPECT_EQ(over.support, Evidence::Independent);
+  EXPECT_GT(over.violations, 0);
+}
+
+TEST(EvidenceTest, LinearSpeedupAlgebraIsStructuralAndNotApplicableBelowNSquared) {
+  const auto* s = find_statement("remark: linear speedup");
+  ASSERT_NE(s, nullptr);
+  const auto res = s->run(SuiteContext{});
+  int structural = 0, below = 0, would_fail = 0;
+  for (const auto& x : res) {
+    if (x.evidence == Evidence::Structural && x.verdict != Verdict::NotApplicable) ++structural;
+    if (x.verdict == Verdict::NotApplicable) {
+      ++below;
+      if (x.witness.find("fails") != std::string::npos) ++would_fail;
+    }
+  }
+  EXPECT_GT(structural, 0);
+  EXPECT_GT(below, 0);
+  EXPECT_GT(would_fail, 0);  // below n^2 the inequalities do fail: the premise is what makes them hold
+  EXPECT_EQ(summarize(res).violations, 0);
+}
+
+}  // namespace
+}  // namespace mdnpg::proofs_checks
