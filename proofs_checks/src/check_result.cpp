@@ -81,8 +81,18 @@ CheckResult check_identity(std::string label, std::string equation, double lhs, 
   r.tolerance = tolerance;
   r.witness = std::move(witness);
   // NaN on either side fails: !(x <= tol) is true for NaN.
-  r.verdict = std::abs(lhs - rhs) <= tolerance ? Verdict::Holds : Verdict::Fails;
+  r.verdict = identity_holds(lhs, rhs, tolerance) ? Verdict::Holds : Verdict::Fails;
   return r;
+}
+
+bool identity_holds(double lhs, double rhs, double tolerance) { return std::abs(lhs - rhs) <= tolerance; }
+
+bool at_rounding_level(double lhs, double rhs, double tolerance) {
+  return std::abs(rhs) <= tolerance && std::abs(lhs) <= tolerance;
+}
+
+bool le_holds(double lhs, double rhs, double tolerance) {
+  return at_rounding_level(lhs, rhs, tolerance) || lhs <= rhs + tolerance;  // NaN fails
 }
 
 CheckResult check_le(std::string label, std::string equation, double lhs, double rhs, double tolerance,
@@ -101,13 +111,13 @@ CheckResult check_le(std::string label, std::string equation, double lhs, double
   // Both sides at rounding level (e.g. a consensus error after mixing by J/n, whose bound is 0):
   // the statement holds trivially; ratio 0 (rather than 0/0 or tiny/0 = inf) so that a trivial
   // instance never hides the worst ratio of the informative ones.
-  const bool trivial = std::abs(rhs) <= r.tolerance && std::abs(lhs) <= r.tolerance;
+  const bool trivial = at_rounding_level(lhs, rhs, r.tolerance);
   r.ratio = trivial ? 0.0 : safe_ratio(lhs, rhs);
   r.witness = std::move(witness);
   if (trivial) {
     r.verdict = Verdict::Holds;
     r.witness += " (both sides at rounding level: holds trivially)";
-  } else if (!(lhs <= rhs + r.tolerance))
+  } else if (!le_holds(lhs, rhs, r.tolerance))
     r.verdict = Verdict::Fails;
   else if (lhs > 0 && rhs >= kVacuousFactor * lhs)
     r.verdict = Verdict::Vacuous;

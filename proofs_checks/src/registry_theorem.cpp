@@ -65,6 +65,18 @@ std::vector<Statement> theorem_statements() {
                                       "eta_max = 0 for every run: a consequence of that finding, not a second one");
          });
        }},
+      {"main result: localised step-size condition",
+       "Theorem main result with its own constants on the smallest box ||theta||_inf <= R holding the run (W_omega "
+       "finite there): an admissible eta and the run's eta",
+       CheckKind::Arithmetic, [](const SuiteContext& ctx) { return per_run(ctx, check_theorem_localised_conditions); }},
+      {"main result (localised constants)",
+       "Theorem main result at eta = eta_max/2 of the box ||theta^0||_inf + 1, with the constants of that box",
+       CheckKind::MonteCarloInequality,
+       [](const SuiteContext& ctx) {
+         std::vector<CheckResult> all;
+         for (const auto& e : ctx.ensembles) append(all, check_theorem_localised_bound(e));
+         return all;
+       }},
       {"main result: invoked conditions",
        "Theorem main result (path-local constants): its eta bound is admissible and implies the bounds of Lemmas "
        "ascent and tracking",

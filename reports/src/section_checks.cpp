@@ -90,8 +90,17 @@ void check_blocks(const json& j, const std::string& file, std::vector<Block>& bl
   tb.kind = Block::Kind::Table;
   tb.table.id = "checks";
   tb.table.title = "Statements: verdict, worst ratio lhs/rhs and a link to the witness of the worst case";
-  tb.table.columns = {"label", "role", "kind", "verdict", "evidence", "worst ratio", "witness", "reference"};
-  tb.table.link_column = 6;
+  tb.table.columns = {"label",
+                      "role",
+                      "kind",
+                      "verdict",
+                      "evidence",
+                      "worst ratio",
+                      "flips at bound x",
+                      "flips at iterate corruption",
+                      "witness",
+                      "reference"};
+  tb.table.link_column = 8;
   std::vector<Block> witnesses;
   // Counted per role (claim of the paper / condition on the suite's parameters / informative
   // evaluation outside a condition), as `mdnpg check` prints them: a failed condition is not a
@@ -110,8 +119,26 @@ void check_blocks(const json& j, const std::string& file, std::vector<Block>& bl
     ++by_support[support][verdict];
     const double ratio = s.contains("worst_ratio") ? r.number(s.at("worst_ratio"), p + "/worst_ratio") : kNaN;
     const std::string anchor = witness_anchor(k);
-    tb.table.rows.push_back({label, role, r.str(s, p, "kind", false), verdict, support, fmt(ratio),
-                             s.contains("error") ? "error" : "witness", r.str(s, p, "reference", false)});
+    // The sensitivity (mdnpg check: the bound scale always, the iterate corruption with
+    // --sensitivity); "-" when the file has none.
+    std::string bound_scale = "-", corruption = "-";
+    if (s.contains("sensitivity") && s.at("sensitivity").is_object()) {
+      const auto& sn = s.at("sensitivity");
+      const std::string sp = p + "/sensitivity";
+      if (sn.contains("bound_scale"))
+        bound_scale = r.boolean(sn, sp, "bound_scale_is_infinite") ? "none makes it hold"
+                      : sn.at("bound_scale").is_null()             ? "-"
+                                                       : fmt(r.number(sn.at("bound_scale"), sp + "/bound_scale"));
+      if (sn.contains("iterate_corruption") && sn.at("iterate_corruption").is_object()) {
+        const auto& ic = sn.at("iterate_corruption");
+        corruption =
+            r.boolean(ic, sp + "/iterate_corruption", "insensitive")
+                ? "insensitive"
+                : fmt(r.number(r.at(ic, sp + "/iterate_corruption", "delta"), sp + "/iterate_corruption/delta"));
+      }
+    }
+    tb.table.rows.push_back({label, role, r.str(s, p, "kind", false), verdict, support, fmt(ratio), bound_scale,
+                             corruption, s.contains("error") ? "error" : "witness", r.str(s, p, "reference", false)});
     tb.table.link_targets.push_back(anchor);
     Block w = paragraph(witness_text(r, s, p, label, verdict, ratio));
     w.anchor = anchor;

@@ -8,6 +8,8 @@
 #include "mdnpg/proofs_checks/assumption_checks.hpp"
 #include "mdnpg/proofs_checks/checks.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
+#include "mdnpg/proofs_checks/theorem_checks.hpp"
+#include "mdnpg/tabular/random.hpp"
 #include "support/agents.hpp"
 #include "support/graphs.hpp"
 #include "support/models.hpp"
@@ -125,6 +127,42 @@ TEST(EvidenceTest, LinearSpeedupAlgebraIsStructuralAndNotApplicableBelowNSquared
   EXPECT_GT(below, 0);
   EXPECT_GT(would_fail, 0);  // below n^2 the inequalities do fail: the premise is what makes them hold
   EXPECT_EQ(summarize(res).violations, 0);
+}
+
+}  // namespace
+}  // namespace mdnpg::proofs_checks
+
+namespace mdnpg::proofs_checks {
+namespace {
+
+// The box bound of the localised Theorem: sup Var(omega) over ||theta||_inf <= R is at most
+// r_R^H - 1. Checked against the exact DP Var(omega) (importance_weight_moment, an independent
+// route) at random pairs in the box and at the corners that maximise one action's ratio; a box
+// understated (R = 0.5 for pairs at radius 2) is exceeded (negative control).
+TEST(EvidenceTest, LocalisedOmegaVarianceBoundHoldsInItsBoxAndFailsOutside) {
+  const auto models = test::tiny_agent_models(1);
+  const auto& mdp = models.mdps[0];
+  const auto& par = *models.parametrization;
+  const int A = par.num_actions(), H = mdp.horizon();
+  const double R = 2.0;
+  const double bound = box_omega_variance_bound(A, R, H);
+  Rng rng(5);
+  auto in_box = [&] {
+    std::vector<double> th(static_cast<std::size_t>(par.num_params()));
+    for (auto& x : th) x = rng.uniform(-R, R);
+    return th;
+  };
+  for (int k = 0; k < 20; ++k) EXPECT_LE(omega_variance(mdp, par, in_box(), in_box()), bound) << k;
+  std::vector<double> up(static_cast<std::size_t>(par.num_params()), -R), down(up.size(), R);
+  for (int x = 0; x < par.num_states(); ++x) {
+    up[static_cast<std::size_t>(x * A)] = R;
+    down[static_cast<std::size_t>(x * A)] = -R;
+  }
+  const double corner = omega_variance(mdp, par, down, up);  // sampling avoids action 0, theta~ prefers it
+  EXPECT_LE(corner, bound);
+  EXPECT_GT(corner, box_omega_variance_bound(A, 0.5, H));  // the understated box is exceeded
+  // r_R = 1 at R = 0: one policy, omega = 1
+  EXPECT_EQ(box_omega_variance_bound(A, 0.0, H), 0.0);
 }
 
 }  // namespace

@@ -76,7 +76,8 @@ void print_constants(std::ostream& os, const json& c) {
      << ", beta=" << c["beta"].get<double>() << (c["beta_inside"].get<bool>() ? " inside" : " outside") << "\n";
 }
 /// One statement's entry of the --json output.
-json statement_json(const Statement& s, const CheckSummary& sum, const std::string& verdict, const std::string& rerun) {
+json statement_json(const Statement& s, const CheckSummary& sum, const BoundSensitivity& sens,
+                    const IterateSensitivity* iter, const std::string& verdict, const std::string& rerun) {
   return {{"label", s.label},
           {"role", to_string(role_of(s))},
           {"reference", s.reference},
@@ -102,7 +103,19 @@ json statement_json(const Statement& s, const CheckSummary& sum, const std::stri
             {"consistency", sum.evaluations(Evidence::Consistency)},
             {"structural", sum.evaluations(Evidence::Structural)},
             {"condition", sum.evaluations(Evidence::Condition)}}},
-          {"evidence_notes", sum.evidence_notes}};
+          {"evidence_notes", sum.evidence_notes},
+          {"sensitivity",
+           {{"bound_scale", number(sens.scale)},
+            {"bound_scale_is_infinite", std::isinf(sens.scale)},
+            {"bracket", {number(sens.bracket_low), number(sens.bracket_high)}},
+            {"evaluations", sens.evaluations},
+            {"skipped", sens.skipped},
+            {"iterate_corruption", iter == nullptr
+                                       ? json(nullptr)
+                                       : json{{"delta", number(iter->delta)},
+                                              {"insensitive", std::isinf(iter->delta)},
+                                              {"bracket", {number(iter->bracket_low), number(iter->bracket_high)}},
+                                              {"a_corrupted_input_could_not_be_checked", iter->threw}}}}}};
 }
 
 /// The evidence classes in the order the summary prints them, with what each means.
@@ -150,6 +163,43 @@ json summary_json(int count, int errors, const VerdictCounts& by_role, const Ver
           {"supported_independently", supported}};
 }
 
+/// One statement's line of the text output: verdict, worst ratio (and CI), its sensitivity.
+std::string statement_line(const Statement& s, const CheckSummary& sum, const BoundSensitivity& sens,
+                           const IterateSensitivity* iter, const std::string& verdict) {
+  std::ostringstream text;
+  text << std::left << std::setw(40) << s.label << ' ' << std::setw(15) << verdict << " worst ratio " << std::setw(12)
+       << sum.worst_ratio;
+  if (sum.kind == CheckKind::MonteCarloInequality)
+    text << " CI(rhs-lhs) [" << sum.worst.ci_low << ", " << sum.worst.ci_high << "], R=" << sum.worst.samples;
+  if (std::isfinite(sens.scale) && sens.scale > 0)
+    text << " flips at bound x " << std::setprecision(3) << sens.scale << std::setprecision(6);
+  else if (sens.scale == 0)
+    text << " no bound scale flips it";
+  if (iter != nullptr) {
+    if (std::isinf(iter->delta))
+      text << "; insensitive to the iterates";
+    else
+      text << "; flips at iterate corruption " << std::setprecision(3) << iter->delta << std::setprecision(6);
+  }
+  text << " (" << sum.evaluated << " evaluations, " << sum.violations << " violations)\n";
+  return text.str();
+}
+
+/// One statement's CSV row (the columns of the header in make_check_command).
+std::string csv_row(const Statement& s, const CheckSummary& sum, const BoundSensitivity& sens,
+                    const std::string& verdict) {
+  std::ostringstream csv;
+  csv << csv_field(s.label) << ',' << csv_field(to_string(role_of(s))) << ',' << csv_field(to_string(s.kind)) << ','
+      << csv_field(verdict) << ',' << sum.evaluated << ',' << sum.violations << ',' << std::setprecision(17)
+      << sum.worst_ratio << ',' << sum.worst.lhs << ',' << sum.worst.rhs << ',' << sum.worst.slack << ','
+      << sum.worst.tolerance << ',' << sum.worst.ci_low << ',' << sum.worst.ci_high << ',' << sum.worst.samples << ','
+      << csv_field(s.reference) << ',' << csv_field(sum.worst.witness) << ',' << csv_field(to_string(sum.support))
+      << ',' << sum.evaluations(Evidence::Independent) << ',' << sum.evaluations(Evidence::Consistency) << ','
+      << sum.evaluations(Evidence::Structural) << ',' << sum.evaluations(Evidence::Condition) << ',' << sens.scale
+      << "\n";
+  return csv.str();
+}
+
 /// The input flags given, as shell words, for the rerun commands (" --models 'my list.json' --matrix W.json").
 std::string input_flags(const CLI::App& app) {
   std::string s;
@@ -172,7 +222,7 @@ Command make_check_command() {
     const auto args = expand_spec("check", given_args);  // --spec FILE (spec.hpp)
     std::string suite = "default", only, json_file, csv_file;
     std::uint64_t seed = 0;
-    bool list = false, constants = false;
+    bool list = false, constants = false, sensitivity = false;
     CLI::App app{
         "mdnpg check: the paper's statements on real MDNPG runs (exact quantities, no sampling in the checks)"};
     app.add_option("--suite", suite, "quick, default or full (run lengths and ensemble sizes)")
@@ -182,6 +232,9 @@ Command make_check_command() {
     app.add_option("--csv", csv_file, "write one row per statement as CSV");
     add_seed_option(app, seed, "root seed of the runs");
     app.add_flag("--list", list, "list the statements (label, kind, where in the paper)");
+    app.add_flag("--sensitivity", sensitivity,
+                 "also find, per statement, the smallest relative corruption of the runs' iterates that flips its "
+                 "verdict (bisection: about 27 reruns of each statement)");
     app.add_flag("--constants", constants,
                  "also print every constant of the Theorem and Corollary per run (global and path-local form)");
     verify::ModelSources sources;
@@ -215,7 +268,7 @@ Command make_check_command() {
     std::ostringstream text, csv;
     csv << "label,role,kind,verdict,evaluated,violations,worst_ratio,worst_lhs,worst_rhs,slack,tolerance,ci_low,ci_"
            "high,samples,"
-           "reference,witness,support,independent,consistency,structural,condition\n";
+           "reference,witness,support,independent,consistency,structural,condition,bound_scale\n";
     int count = 0, errors = 0;
     VerdictCounts by_role, by_support;  // role / evidence class -> verdict -> count
     text << std::left;
@@ -223,8 +276,13 @@ Command make_check_command() {
       if (!only.empty() && s.label != only) continue;
       ++count;
       CheckSummary sum;
+      BoundSensitivity sens;
+      IterateSensitivity iter;
       try {
-        sum = summarize(s.run(ctx));
+        const auto results = s.run(ctx);
+        sum = summarize(results);
+        sens = bound_sensitivity(results);
+        if (sensitivity) iter = iterate_sensitivity(s, ctx);
       } catch (const std::exception& e) {
         ++errors;
         err << "mdnpg check: statement '" << s.label << "' could not be computed: " << e.what() << "\n";
@@ -236,22 +294,11 @@ Command make_check_command() {
       const std::string verdict = sum.evaluated == 0 ? "not applicable" : to_string(sum.verdict);
       ++by_role[to_string(role_of(s))][verdict];
       ++by_support[to_string(sum.support)][verdict];
-      text << std::setw(40) << s.label << ' ' << std::setw(15) << verdict << " worst ratio " << std::setw(12)
-           << sum.worst_ratio;
-      if (sum.kind == CheckKind::MonteCarloInequality)
-        text << " CI(rhs-lhs) [" << sum.worst.ci_low << ", " << sum.worst.ci_high << "], R=" << sum.worst.samples;
-      text << " (" << sum.evaluated << " evaluations, " << sum.violations << " violations)\n";
+      text << statement_line(s, sum, sens, sensitivity ? &iter : nullptr, verdict);
       j["statements"].push_back(statement_json(
-          s, sum, verdict,
+          s, sum, sens, sensitivity ? &iter : nullptr, verdict,
           "mdnpg check --suite " + suite + " --seed " + std::to_string(seed) + inputs + " --only '" + s.label + "'"));
-      csv << csv_field(s.label) << ',' << csv_field(to_string(role_of(s))) << ',' << csv_field(to_string(s.kind)) << ','
-          << csv_field(verdict) << ',' << sum.evaluated << ',' << sum.violations << ',' << std::setprecision(17)
-          << sum.worst_ratio << ',' << sum.worst.lhs << ',' << sum.worst.rhs << ',' << sum.worst.slack << ','
-          << sum.worst.tolerance << ',' << sum.worst.ci_low << ',' << sum.worst.ci_high << ',' << sum.worst.samples
-          << ',' << csv_field(s.reference) << ',' << csv_field(sum.worst.witness) << ','
-          << csv_field(to_string(sum.support)) << ',' << sum.evaluations(Evidence::Independent) << ','
-          << sum.evaluations(Evidence::Consistency) << ',' << sum.evaluations(Evidence::Structural) << ','
-          << sum.evaluations(Evidence::Condition) << "\n";
+      csv << csv_row(s, sum, sens, verdict);
     }
     j["constants"] = json::array();
     for (const auto& r : ctx.runs) {

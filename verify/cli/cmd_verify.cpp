@@ -1,5 +1,6 @@
 // mdnpg verify: the main job. The default verification on built-in models, then the report:
-//   1. mdnpg check --suite default       -> DIR/check.json, DIR/check.csv   (every statement of the paper)
+//   1. mdnpg check --suite default --sensitivity -> DIR/check.json, DIR/check.csv (every statement of the
+//                                           paper, with the iterate corruption that flips each)
 //   2. mdnpg rate (default study)        -> DIR/rate.json, DIR/rate.csv, DIR/cells/  (the O((nT)^-2/3) rate)
 //   2b. mdnpg rate --schedule theorem    -> DIR/rate-theorem/  (the same with the Theorem's own constants,
 //                                           W_omega = 0; mdnpg, ring, n in {1,2,4}, T in {10,100,1000}, 3 seeds)
@@ -51,7 +52,7 @@ Command make_verify_command() {
     };
     std::vector<Step> steps = {
         {make_check_command(),
-         {"--suite", quick ? "quick" : "default", "--seed", s, "--json", dir + "/check.json", "--csv",
+         {"--suite", quick ? "quick" : "default", "--seed", s, "--sensitivity", "--json", dir + "/check.json", "--csv",
           dir + "/check.csv"}},
         {make_rate_command(), {"--out", dir, "--root-seed", s, "--threads", th}},
         {make_rate_command(),

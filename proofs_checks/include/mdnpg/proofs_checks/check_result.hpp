@@ -70,6 +70,13 @@ struct CheckResult {
   bool passed() const { return verdict != Verdict::Fails; }
 };
 
+/// The decisions behind the verdicts, shared by the builders below and the sensitivity
+/// (checks.hpp bound_sensitivity): |lhs - rhs| <= tolerance; both sides within tolerance of 0;
+/// lhs <= rhs + tolerance or both sides at rounding level. NaN fails.
+bool identity_holds(double lhs, double rhs, double tolerance);
+bool at_rounding_level(double lhs, double rhs, double tolerance);
+bool le_holds(double lhs, double rhs, double tolerance);
+
 /// |lhs - rhs| <= tolerance, with tolerance = c * m * u * scale supplied by the caller
 /// (derived from the number of rounded operations m and the size `scale` of the terms).
 CheckResult check_identity(std::string label, std::string equation, double lhs, double rhs, double tolerance,

@@ -6,6 +6,8 @@
 // lemma_eq_d.cpp (`eq d`), lemma_error_x.cpp (`eqErrorX`, `eqErrorX2`), bound_eig_of_h.cpp (`eig of H`).
 #pragma once
 
+#include <optional>
+
 #include <string>
 #include <vector>
 
@@ -32,6 +34,31 @@ struct CheckSummary {
   int evaluations(Evidence e) const { return by_evidence[static_cast<int>(e)]; }
 };
 CheckSummary summarize(const std::vector<CheckResult>& results);
+
+/// The sensitivity of a statement's verdict to a scale on its bound (the rhs of an inequality or
+/// condition, the tolerance of an identity), found by bisection on the statement's own decision
+/// (check_result.hpp le_holds / identity_holds, every evaluation at once) in log f over
+/// [kSensitivityMin, kSensitivityMax]:
+/// `scale` f* is the flip point: the statement holds with its bound scaled by f >= f* and fails
+/// below (bracket_low < f* <= bracket_high = f*, relative width < 1e-20).
+///   holds at f = 1: f* <= 1 (a vacuous statement flips far below 1, a tight one just below),
+///   0 when no scale in range flips it;
+///   fails at f = 1: f* > 1 (how far the bound falls short), +inf when no scale makes it hold.
+/// Monte Carlo evaluations (their CI needs the samples) and evaluations whose recorded verdict a
+/// custom rule decided (not the shared decision at f = 1) are skipped and counted.
+struct BoundSensitivity {
+  double scale = NAN;                            ///< f* (NaN when no evaluation could be scaled)
+  double bracket_low = NAN, bracket_high = NAN;  ///< the bisection's last bracket around f*
+  int evaluations = 0, skipped = 0;
+  bool holds_at_one = true;
+  /// The statement's hold/fail at a bound scaled by f (over the evaluations not skipped).
+  bool holds_at(double f) const;
+  std::vector<CheckResult> scaled;  ///< the evaluations used (for holds_at)
+};
+inline constexpr double kSensitivityMin = 1e-300, kSensitivityMax = 1e300;
+BoundSensitivity bound_sensitivity(const std::vector<CheckResult>& results);
+/// Whether one result holds with its bound scaled by f (nullopt: Monte Carlo or NotApplicable).
+std::optional<bool> holds_with_bound_scaled(const CheckResult& r, double f);
 
 /// `key eq`: ((W - J/n) (x) I) a = ((W - J/n) (x) I)(a - 1 (x) abar) as vectors (the paper states
 /// it for norms); needs only W 1 = 1. Checked on the iterates theta^t, y^{t+1}, d^t.

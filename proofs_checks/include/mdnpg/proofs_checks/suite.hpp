@@ -91,4 +91,25 @@ std::vector<Statement>
 path_statements();  ///< tracking (Y1, Y2, fact 1, diff theta, Y3), Xin's Lemma 6, accumulated errors, Jiang's Lemma 8
 std::vector<Statement> theorem_statements();  ///< Theorem conditions and bound, Remark, Corollary, rate algebra
 
+/// A corruption of the suite's inputs: every iterate theta^t, v^t, y^{t+1}, d^t and theta^{T+1}
+/// of every run and ensemble run moved by delta max|X| along a fixed +-1 pattern (stream
+/// kCorruptionStream of the suite seed; the records and exact detail are left as the run wrote
+/// them, so a check comparing them with the iterates sees the corruption).
+SuiteContext corrupt_iterates(const SuiteContext& ctx, double delta);
+inline constexpr std::uint64_t kCorruptionStream = 0x636f7272757074ULL;  // "corrupt"
+inline constexpr double kIterateCorruptionMin = 1e-16, kIterateCorruptionMax = 1.0;
+
+/// The smallest relative corruption of the iterates (corrupt_iterates) that flips a statement's
+/// verdict (fails <-> does not fail), by bisection in log delta over
+/// [kIterateCorruptionMin, kIterateCorruptionMax] with `steps` halvings. delta = +inf when no
+/// corruption up to the iterates' own size flips it (the statement does not read the runs'
+/// iterates, or has that much slack); delta = kIterateCorruptionMin when the smallest already does.
+struct IterateSensitivity {
+  double delta = NAN;
+  double bracket_low = NAN, bracket_high = NAN;  ///< not flipped at low, flipped at high = delta
+  bool fails_uncorrupted = false;
+  bool threw = false;  ///< some corrupted input could not be checked at all (counted as a flip)
+};
+IterateSensitivity iterate_sensitivity(const Statement& s, const SuiteContext& ctx, int steps = 24);
+
 }  // namespace mdnpg::proofs_checks

@@ -101,4 +101,28 @@ std::vector<CheckResult> check_linear_speedup_algebra(const std::vector<int>& ns
 double rho_ring(int n);
 double rho_complete(int n);
 
+// ---------------------------------------------------------------------------------------------
+// The Theorem at its own constants, localised (src/theorem_localised.cpp). Globally W_omega = +inf
+// (`assumption 5`); on the box ||theta||_inf <= R every constant is finite for tabular softmax:
+// Var(omega) <= r_R^H - 1, r_R = (1 + (A-1) e^{2R}) / (1 + (A-1) e^{-2R}) (the largest ratio of two
+// policies' probabilities of an action on the box, to the power of the H decisions).
+
+/// r_R^decisions - 1: sup Var(omega(.|theta~, theta)) over theta, theta~ in the box (an upper bound).
+double box_omega_variance_bound(int num_actions, double R, int decisions);
+/// The run's largest |theta_i^t| over t = 0..T+1: the smallest box holding it.
+double localisation_radius(const RunInstance& r);
+/// The Theorem's constants on the box of radius R: the global ones with W_omega = the box bound,
+/// Delta and ||gradtilde V(theta^0)||^2 of the run (form "localised to ||theta||_inf <= R").
+TheoremConstants localised_theorem_constants(const PaperConstants& c, const RunInstance& r, double R);
+/// The margin added to ||theta^0||_inf for the box of the localised ensemble.
+inline constexpr double kLocalisationMargin = 1.0;
+/// `main result: localised step-size condition` [ARITH]: the run's eta < eta_max on the box of
+/// its own largest |theta| (not applicable for parametrizations other than tabular softmax).
+std::vector<CheckResult> check_theorem_localised_conditions(const RunInstance& r, const PaperConstants& c);
+/// `main result (localised constants)` [MC]: the ensemble rerun at eta = eta_max/2 of the box
+/// ||theta^0||_inf + kLocalisationMargin (beta = 1/(2n), B = 1), the Theorem's bound with those
+/// constants against the measured quantity; the witness says by how much the measured quantity
+/// changed over the run. Not applicable if a run leaves the box.
+std::vector<CheckResult> check_theorem_localised_bound(const Ensemble& base);
+
 }  // namespace mdnpg::proofs_checks

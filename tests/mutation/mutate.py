@@ -1,0 +1,229 @@
+#!/usr/bin/env python3
+"""Mutation testing of our own (tests/mutation/README.md).
+
+  mutate.py generate            write tests/mutation/mutations.tsv: two single-line corruptions per
+                                source file of tabular/, lib/ and proofs_checks/ (a flipped
+                                comparison, a dropped or swapped sign, a wrong constant, min for max,
+                                || for &&, a negated branch), chosen deterministically from the file
+  mutate.py run [--only RE] [--limit K] [--scratch DIR] [--timeout S]
+                                copy the working tree to a scratch folder, build it once, then for
+                                each mutation: apply it, rebuild, run the unit and property tests and
+                                `mdnpg check --suite quick`, restore the file; a mutation is killed
+                                when the build's tests fail or a check verdict line changes, stillborn
+                                when it does not compile, survived otherwise. Writes
+                                tests/mutation/LAST_RESULT.md (and .tsv) in the repository.
+
+The mutations live in the list, so a survivor can be triaged there: its line in
+tests/mutation/equivalent.tsv (id and the reason it is equivalent) marks it equivalent; otherwise a
+test must be added that kills it.
+"""
+import argparse
+import hashlib
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+HERE = os.path.join(ROOT, "tests", "mutation")
+LIST = os.path.join(HERE, "mutations.tsv")
+EQUIVALENT = os.path.join(HERE, "equivalent.tsv")
+DIRS = ("tabular/src", "tabular/include/mdnpg/tabular/detail", "lib/src", "proofs_checks/src")
+
+# (rule name, pattern, replacement): applied to the first match on a code line.
+RULES = [
+    ("le->lt", re.compile(r"(?<![<>=!])<=(?!=)"), "<"),
+    ("lt->le", re.compile(r"(?<=[\w)\]]) < (?=[\w(])"), " <= "),
+    ("ge->gt", re.compile(r"(?<![<>=!])>=(?!=)"), ">"),
+    ("plus->minus", re.compile(r"(?<=[\w)\]]) \+ (?=[\w(])"), " - "),
+    ("minus->plus", re.compile(r"(?<=[\w)\]]) - (?=[\w(])"), " + "),
+    ("times->div", re.compile(r"(?<=[\w)\]]) \* (?=[\w(])"), " / "),
+    ("max->min", re.compile(r"std::max\("), "std::min("),
+    ("min->max", re.compile(r"std::min\("), "std::max("),
+    ("and->or", re.compile(r" && "), " || "),
+    ("or->and", re.compile(r" \|\| "), " && "),
+    ("2->3", re.compile(r"(?<![\w.])2\.0(?![\w.])"), "3.0"),
+    ("half->quarter", re.compile(r"(?<![\w.])0\.5(?![\w.])"), "0.25"),
+    ("true->false", re.compile(r"return true;"), "return false;"),
+    ("++->--", re.compile(r"\+\+(?=\w)"), "--"),
+]
+SKIP = re.compile(r'^\s*(//|#|\*|/\*)|"|\bthrow\b|\bstatic_assert\b|\bfor \(|\bassert\(')
+
+
+def sources():
+    for d in DIRS:
+        base = os.path.join(ROOT, d)
+        for dirpath, _, files in os.walk(base):
+            for f in sorted(files):
+                if f.endswith((".cpp", ".hpp")):
+                    yield os.path.relpath(os.path.join(dirpath, f), ROOT)
+
+
+def candidates(path):
+    with open(os.path.join(ROOT, path), encoding="utf-8") as fh:
+        lines = fh.read().split("\n")
+    out = []
+    for k, line in enumerate(lines):
+        code = line.split("//")[0]
+        if not code.strip() or SKIP.search(code):
+            continue
+        for name, pat, rep in RULES:
+            if pat.search(code):
+                mutated = pat.sub(rep, code, count=1) + line[len(code):]
+                if mutated != line:
+                    out.append((k + 1, name, line, mutated))
+                    break
+    return out
+
+
+def generate(per_file=2):
+    rows = []
+    for path in sources():
+        cands = candidates(path)
+        if not cands:
+            continue
+        # Spread over the file and prefer distinct rules: the candidates at 1/3 and 2/3 of the file.
+        picks = []
+        for frac in [(i + 1) / (per_file + 1) for i in range(per_file)]:
+            c = cands[min(len(cands) - 1, int(frac * len(cands)))]
+            if c not in picks:
+                picks.append(c)
+        for line_no, rule, orig, mutated in picks:
+            mid = hashlib.sha256(f"{path}:{line_no}:{orig}".encode()).hexdigest()[:8]
+            rows.append((mid, path, str(line_no), rule, orig.strip(), mutated.strip()))
+    with open(LIST, "w", encoding="utf-8") as fh:
+        fh.write("id\tfile\tline\trule\toriginal\tmutated\n")
+        for r in rows:
+            fh.write("\t".join(r) + "\n")
+    print(f"wrote {LIST}: {len(rows)} mutations over {len({r[1] for r in rows})} files")
+
+
+def read_list():
+    with open(LIST, encoding="utf-8") as fh:
+        rows = [l.rstrip("\n").split("\t") for l in fh][1:]
+    return [dict(zip(("id", "file", "line", "rule", "original", "mutated"), r)) for r in rows if r]
+
+
+def read_equivalent():
+    if not os.path.exists(EQUIVALENT):
+        return {}
+    with open(EQUIVALENT, encoding="utf-8") as fh:
+        return {l.split("\t")[0]: l.rstrip("\n").split("\t", 1)[1] for l in fh if l.strip() and not l.startswith("id\t")}
+
+
+def sh(cmd, cwd, timeout):
+    try:
+        p = subprocess.run(cmd, cwd=cwd, shell=True, capture_output=True, text=True, timeout=timeout)
+        return p.returncode, p.stdout + p.stderr
+    except subprocess.TimeoutExpired:
+        return -9, "timeout"
+
+
+def verdicts(text):
+    """The check's verdict lines (label and verdict), the part a mutation must not change."""
+    return [l[:56] for l in text.splitlines() if l and not l.startswith(("summary", " "))]
+
+
+TESTS = "ctest --preset release -L 'unit|property' --output-on-failure -j2"
+CHECK = "build/bin/mdnpg check --suite quick"
+
+
+def run(args):
+    scratch = os.path.abspath(args.scratch)
+    src = os.path.join(scratch, "src")
+    if not os.path.isdir(os.path.join(src, "build")):
+        shutil.rmtree(src, ignore_errors=True)
+        shutil.copytree(ROOT, src, ignore=shutil.ignore_patterns("build", "build-*", ".git"))
+        rc, out = sh("cmake --preset release && cmake --build --preset release", src, 7200)
+        if rc != 0:
+            sys.exit("baseline build failed:\n" + out[-3000:])
+    else:  # refresh the sources of an existing scratch copy
+        for path in sources():
+            shutil.copy2(os.path.join(ROOT, path), os.path.join(src, path))
+        sh("cmake --build --preset release", src, 7200)
+    rc, base_tests = sh(TESTS, src, args.timeout)
+    if rc != 0:
+        sys.exit("the unmutated tests fail:\n" + base_tests[-3000:])
+    _, base_check = sh(CHECK, src, args.timeout)
+    base = verdicts(base_check)
+    rows = read_list()
+    if args.only:
+        rows = [r for r in rows if re.search(args.only, r["file"])]
+    rows = rows[: args.limit] if args.limit else rows
+    equivalent = read_equivalent()
+    results = []
+    for k, r in enumerate(rows):
+        path = os.path.join(src, r["file"])
+        with open(path, encoding="utf-8") as fh:
+            original = fh.read()
+        lines = original.split("\n")
+        i = int(r["line"]) - 1
+        if i >= len(lines) or lines[i].strip() != r["original"]:
+            results.append((r, "stale", "the line changed since generate"))
+            continue
+        indent = lines[i][: len(lines[i]) - len(lines[i].lstrip())]
+        lines[i] = indent + r["mutated"]
+        t0 = time.time()
+        try:
+            with open(path, "w", encoding="utf-8") as fh:
+                fh.write("\n".join(lines))
+            rc, out = sh("cmake --build --preset release", src, args.timeout)
+            if rc != 0:
+                status, why = "stillborn", "does not compile"
+            else:
+                rc, out = sh(TESTS, src, args.timeout)
+                failed = re.findall(r"\d+ - (\S+) \(", out)
+                if rc != 0:
+                    status, why = "killed", "tests: " + ", ".join(failed[:4]) if failed else "tests failed (" + str(rc) + ")"
+                else:
+                    _, chk = sh(CHECK, src, args.timeout)
+                    changed = [a for a, b in zip(base, verdicts(chk)) if a != b]
+                    if changed or len(verdicts(chk)) != len(base):
+                        status, why = "killed", "check verdicts: " + "; ".join(c.strip() for c in changed[:2])
+                    elif r["id"] in equivalent:
+                        status, why = "equivalent", equivalent[r["id"]]
+                    else:
+                        status, why = "survived", ""
+        finally:
+            with open(path, "w", encoding="utf-8") as fh:
+                fh.write(original)
+        results.append((r, status, why))
+        print(f"[{k + 1}/{len(rows)}] {r['id']} {r['file']}:{r['line']} {r['rule']}: {status} "
+              f"({time.time() - t0:.0f} s) {why}", flush=True)
+    sh("cmake --build --preset release", src, args.timeout)  # leave the scratch build unmutated
+    write_result(results, args)
+
+
+def write_result(results, args):
+    counts = {}
+    for _, s, _ in results:
+        counts[s] = counts.get(s, 0) + 1
+    stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+    with open(os.path.join(HERE, "LAST_RESULT.md"), "w", encoding="utf-8") as fh:
+        fh.write(f"# Last mutation run ({stamp})\n\n")
+        fh.write(f"Command: `python3 tests/mutation/mutate.py run" + (f" --only '{args.only}'" if args.only else "") +
+                 (f" --limit {args.limit}" if args.limit else "") + "`\n\n")
+        fh.write("Counts: " + ", ".join(f"{v} {k}" for k, v in sorted(counts.items())) + f" of {len(results)}.\n\n")
+        fh.write("| id | file:line | rule | status | evidence |\n| --- | --- | --- | --- | --- |\n")
+        for r, s, why in results:
+            fh.write(f"| {r['id']} | {r['file']}:{r['line']} | {r['rule']} | {s} | {why.replace('|', '/')} |\n")
+    print("wrote", os.path.join(HERE, "LAST_RESULT.md"), counts)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    sub.add_parser("generate")
+    r = sub.add_parser("run")
+    r.add_argument("--only", default="")
+    r.add_argument("--limit", type=int, default=0)
+    r.add_argument("--scratch", default="/tmp/mdnpg-mutants")
+    r.add_argument("--timeout", type=int, default=1800)
+    a = ap.parse_args()
+    generate() if a.cmd == "generate" else run(a)
+
+
+if __name__ == "__main__":
+    main()
