@@ -8,7 +8,7 @@ namespace mdnpg::proofs_checks {
 using detail::on_runs;
 
 std::vector<Statement> consensus_statements() {
-  return {
+  std::vector<Statement> s = {
       on_runs("key eq", "Section 4 preamble, eq. key eq", CheckKind::Identity,
               [](const RunInstance& r, const PaperConstants&) { return check_key_eq(r); }),
       on_runs("average tracking",
@@ -22,6 +22,18 @@ std::vector<Statement> consensus_statements() {
       on_runs("eqErrorX", "Lemma errorX part 1, eq. eqErrorX", CheckKind::PathwiseInequality, check_error_x),
       on_runs("eqErrorX2", "Lemma errorX part 2, eq. eqErrorX2", CheckKind::PathwiseInequality, check_error_x2),
   };
+  // The proof of Lemma errorX and of eq d, one statement per printed step (lemma_error_x_steps.cpp).
+  for (const auto& step : error_x_step_labels()) {
+    const std::string label = step.label;
+    s.push_back(on_runs(label, step.reference, step.identity ? CheckKind::Identity : CheckKind::PathwiseInequality,
+                        [label](const RunInstance& r, const PaperConstants& c) {
+                          std::vector<CheckResult> mine;
+                          for (auto& x : check_error_x_steps(r, c))
+                            if (x.label == label) mine.push_back(std::move(x));
+                          return mine;
+                        }));
+  }
+  return s;
 }
 
 }  // namespace mdnpg::proofs_checks

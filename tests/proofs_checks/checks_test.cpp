@@ -84,6 +84,34 @@ TEST(ChecksTest, WrongConstantsMakeThePathwiseBoundsFail) {
   EXPECT_EQ(summarize(check_fisher_norm_le_G(r, c)).violations, 0);
 }
 
+// The proof of Lemma errorX step by step: every printed step follows on a paper-conforming run,
+// and each step fails when the fact it uses is broken (a negative control per step family).
+TEST(ChecksTest, ErrorXProofStepsFollowAndEachFailsWithoutItsFact) {
+  const auto r = instance(ring_W(5), 0.2);
+  const auto c = paper_constants(r);
+  auto step = [&](const PaperConstants& k, const std::string& label) {
+    std::vector<CheckResult> mine;
+    for (const auto& x : check_error_x_steps(r, k))
+      if (x.label == label) mine.push_back(x);
+    return summarize(mine);
+  };
+  for (const auto& s : error_x_step_labels()) {
+    const auto sum = step(c, s.label);
+    EXPECT_GT(sum.evaluated, 0) << s.label;
+    EXPECT_EQ(sum.violations, 0) << s.label << ": " << sum.worst.witness;
+  }
+  auto bad = c;
+  bad.rho = 0.5 * c.rho;  // ||W - J/n|| understated: the operator-norm steps fail
+  EXPECT_GT(step(bad, "eqErrorX: step norm").violations, 0);
+  EXPECT_GT(step(bad, "eqErrorX2: step norm").violations, 0);
+  bad = c;
+  bad.G = 1.01 * c.mu_F;  // ||y|| <= G ||d|| needs G >= ||y_i|| / ||d_i||, up to lambda_max(F_i) + eps
+  EXPECT_GT(step(bad, "eq d: step ||y|| <= G||d||").violations, 0);
+  bad = c;
+  bad.mu_F = 2 * c.mu_F;  // eig(H) <= 1/mu_F is false: ||H - cI|| exceeds (1/mu_F - 1/G)/2
+  EXPECT_GT(step(bad, "eq d: step (a)").violations, 0);
+}
+
 }  // namespace
 }  // namespace mdnpg::proofs_checks
 

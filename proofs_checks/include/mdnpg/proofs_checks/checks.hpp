@@ -72,6 +72,16 @@ std::vector<CheckResult> check_error_x(const RunInstance& r, const PaperConstant
 std::vector<CheckResult> check_error_x2(const RunInstance& r, const PaperConstants& c);
 /// `eig of H`: ||F_i(theta_i^t)|| <= G (the fact behind 1/G <= H), per agent and t, exact Fisher.
 std::vector<CheckResult> check_eig_of_h(const RunInstance& r, const PaperConstants& c);
+/// The proof of Lemma `errorX` and of `eq d` step by step (src/lemma_error_x_steps.cpp): one
+/// result per printed step and t, labelled "eqErrorX: step ...", "eqErrorX2: step ...",
+/// "eq d: step ..."; eqErrorX / eqErrorX2 / eq d themselves are the composed chains.
+std::vector<CheckResult> check_error_x_steps(const RunInstance& r, const PaperConstants& c);
+/// The step labels, in the proof's order, with where they are and whether the step is an "=".
+struct ProofStep {
+  std::string label, reference;
+  bool identity = false;
+};
+std::vector<ProofStep> error_x_step_labels();
 /// The fact proved after `eig of H`: ||F(theta)|| <= G, per agent and t, undamped exact Fisher.
 std::vector<CheckResult> check_fisher_norm_le_G(const RunInstance& r, const PaperConstants& c);
 
