@@ -44,10 +44,30 @@ std::vector<CheckResult> per_run(const SuiteContext& ctx, F f) {
   }
   return all;
 }
+/// The proof's coefficient steps (theorem_proof_steps.cpp), one statement each, at each run's
+/// path-local constants.
+std::vector<Statement> proof_step_statements() {
+  std::vector<Statement> group;
+  for (const auto& step : theorem_step_labels()) {
+    const std::string label = step.label;
+    group.push_back({label, step.printed, CheckKind::Arithmetic, [label](const SuiteContext& ctx) {
+                       return per_run(ctx, [&label](const RunInstance& r, const PaperConstants& c) {
+                         std::vector<CheckResult> mine;
+                         const auto k = theorem_constants(c, r, delta_upper_bound(r), false);
+                         for (auto& x :
+                              check_theorem_proof_steps(k, r.description, r.options.batch_size, r.options.iterations))
+                           if (x.label == label) mine.push_back(std::move(x));
+                         return with_evidence(std::move(mine), Evidence::Condition,
+                                              "arithmetic on the constants at (eta, beta) inside the conditions");
+                       });
+                     }});
+  }
+  return group;
+}
 }  // namespace
 
 std::vector<Statement> theorem_statements() {
-  return {
+  std::vector<Statement> group = {
       {"main result: conditions (global constants)",
        "Theorem main result with the paper's constants at their sup values (W_omega = sup Var(omega)): an admissible "
        "eta exists",
@@ -160,6 +180,9 @@ std::vector<Statement> theorem_statements() {
          return all;
        }},
   };
+  const auto steps = proof_step_statements();
+  group.insert(group.end(), steps.begin(), steps.end());
+  return group;
 }
 
 }  // namespace mdnpg::proofs_checks

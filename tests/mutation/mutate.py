@@ -174,7 +174,9 @@ def run(args):
                 status, why = "stillborn", "does not compile"
             else:
                 rc, out = sh(TESTS, src, args.timeout)
-                failed = re.findall(r"\d+ - (\S+) \(", out)
+                tail = out.split("The following tests FAILED:", 1)[-1] if "tests FAILED" in out else ""
+                failed = re.findall(r"\d+ - (\S+) \(Failed|\d+ - (\S+) \(SEGFAULT|\d+ - (\S+) \(Subprocess", tail)
+                failed = [next(x for x in f if x) for f in failed]
                 if rc != 0:
                     status, why = "killed", "tests: " + ", ".join(failed[:4]) if failed else "tests failed (" + str(rc) + ")"
                 else:

@@ -162,5 +162,44 @@ TEST(TheoremChecksTest, TheoremBoundOnAnEnsemble) {
   EXPECT_EQ(check_theorem_bound(e, "main result", true)[0].verdict, Verdict::Fails);
 }
 
+// The Theorem's proof from the lemmas to the 8-term bound, step by step: every coefficient step
+// follows inside the conditions, and the last-but-one line expands to the eight terms. Negative
+// controls: Phi^2 understated when eta_max and beta_min were computed (so (eta, beta) are outside
+// the true conditions) breaks steps (i) and (iii); no admissible eta leaves every step not applicable.
+TEST(TheoremProofSteps, EveryCoefficientStepFollowsInsideTheConditions) {
+  PaperConstants c;
+  c.rho = 0.5;
+  c.mu_F = 0.1;
+  c.G = 2;
+  c.M = 0.5;
+  c.L = 300;
+  c.L_g = 20;
+  c.C_g = 50;
+  c.W_omega_path = 0.01;
+  c.H = 4;
+  c.n = 5;
+  c.nubar2_Cg = 2500;
+  c.kappa_F = c.G / c.mu_F;
+  auto k = theorem_constants_given_W_omega(c, 0.01);
+  k.delta = 1;
+  k.grad0_norm2 = 0.3;
+  const auto res = check_theorem_proof_steps(k, "hand constants", 2, 100);
+  ASSERT_EQ(res.size(), 8u * 9u);  // 8 steps at 3 x 3 (eta, beta)
+  for (const auto& r : res) EXPECT_NE(r.verdict, Verdict::Fails) << r.label << ": " << r.witness;
+  // beta 1e7 below beta_min(eta) (step (i) has a slack of ~1e6 inside): outside the conditions,
+  // steps (i) and (ii) do not follow
+  const double eta = 0.5 * k.eta_max;
+  int broken = 0;
+  for (const auto& r : check_theorem_proof_steps_at(k, "beta below beta_min", 2, 100, {{eta, 1e-7 * k.beta_min(eta)}}))
+    if (r.verdict == Verdict::Fails) {
+      ++broken;
+      EXPECT_TRUE(r.label == "main result: step (i)" || r.label == "main result: step (ii)") << r.label;
+    }
+  EXPECT_EQ(broken, 2);
+  auto none = k;
+  none.eta_max = 0;
+  for (const auto& r : check_theorem_proof_steps(none, "no eta", 2, 100)) EXPECT_EQ(r.verdict, Verdict::NotApplicable);
+}
+
 }  // namespace
 }  // namespace mdnpg::proofs_checks

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mdnpg/proofs_checks/assumption_checks.hpp"
@@ -124,5 +125,20 @@ std::vector<CheckResult> check_theorem_localised_conditions(const RunInstance& r
 /// constants against the measured quantity; the witness says by how much the measured quantity
 /// changed over the run. Not applicable if a run leaves the box.
 std::vector<CheckResult> check_theorem_localised_bound(const Ensemble& base);
+
+/// The proof of the Theorem from the lemmas to the 8-term bound, its coefficient steps
+/// (src/theorem_proof_steps.cpp): "main result: step (i)" .. "(vii)" and "main result: step last",
+/// at (eta, beta) inside the conditions of constants k (not applicable when eta_max = 0), for the
+/// run's B and T (the expansion step uses them).
+struct ProofStepLabel {
+  std::string label, printed;
+};
+std::vector<ProofStepLabel> theorem_step_labels();
+std::vector<CheckResult> check_theorem_proof_steps(const TheoremConstants& k, const std::string& witness, double B,
+                                                   double T);
+/// The same at given (eta, beta) pairs (inside or outside the conditions: the steps are only
+/// claimed inside).
+std::vector<CheckResult> check_theorem_proof_steps_at(const TheoremConstants& k, const std::string& witness, double B,
+                                                      double T, const std::vector<std::pair<double, double>>& at);
 
 }  // namespace mdnpg::proofs_checks
