@@ -141,7 +141,10 @@ std::vector<Statement> theorem_statements() {
            return check_corollary_conditions(theorem_constants(c, r, delta_upper_bound(r), false), r.description);
          });
        }},
-      {"corollary", "Corollary corollary: the Theorem's bound at its choices is below the printed bound",
+      {"corollary",
+       "Corollary corollary, the algebra of its proof: the Theorem's bound with the Corollary's choices substituted is "
+       "below the printed bound (the choices lie outside the Theorem's conditions: this says nothing about either "
+       "bound holding for MDNPG)",
        CheckKind::Arithmetic,
        [](const SuiteContext& ctx) {
          return per_run(ctx, [](const RunInstance& r, const PaperConstants& c) {
@@ -180,8 +183,7 @@ std::vector<Statement> theorem_statements() {
          return all;
        }},
   };
-  const auto steps = proof_step_statements();
-  group.insert(group.end(), steps.begin(), steps.end());
+  for (auto& step : proof_step_statements()) group.push_back(std::move(step));
   return group;
 }
 

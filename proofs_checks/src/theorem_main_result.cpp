@@ -81,13 +81,19 @@ std::vector<CheckResult> check_theorem_bound(const Ensemble& e, const std::strin
   if (T < 1) return out;
   std::vector<double> lhs, rhs;
   const double bound = k.bound(eta, beta, B, T);
+  double change = 0;  // how much the run moved the measured quantity (item: runs inside a condition)
   for (const auto& r : e.runs) {
     double s = 0;
     for (const auto& rec : r.records) s += rec.grad_norm2_avg;
     lhs.push_back(s / static_cast<double>(r.records.size()));
     rhs.push_back(bound);
+    const double first = r.records.front().grad_norm2_avg, last = r.records.back().grad_norm2_avg;
+    if (first > 0) change = std::max(change, std::abs(last - first) / first);
   }
-  out.push_back(check_mean_le(label, "E||grad V(theta_out)||^2 <= Theorem bound (8 terms)", lhs, rhs, w));
+  out.push_back(check_mean_le(label, "E||grad V(theta_out)||^2 <= Theorem bound (8 terms)", lhs, rhs,
+                              w + "; over T = " + std::to_string(T) +
+                                  " the measured (1/n) sum_i ||grad V(theta_i^t)||^2 changed by at most " +
+                                  format_value(change) + " relative"));
   return out;
 }
 

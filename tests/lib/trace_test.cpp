@@ -1,6 +1,7 @@
 // Traces: round trip at both levels, an interrupted run reads as complete up to a marked
 // iteration, a corrupted block is rejected.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -29,7 +30,9 @@ Run run_with_trace(TraceLevel level, const std::string& name, bool finish = true
   m.parametrization = tabular::SoftmaxParametrization::tabular(3, 2);
   Eigen::MatrixXd W = Eigen::MatrixXd::Constant(3, 3, 1.0 / 3);
   Run r;
-  r.path = (std::filesystem::temp_directory_path() / name).string();
+  // The process id keeps two suites running at once (a mutation run beside a build) apart.
+  r.path = (std::filesystem::temp_directory_path() / ("mdnpg-trace-test-" + name + "-" + std::to_string(::getpid())))
+               .string();
   TraceWriter w(r.path, {{"test", name}}, level, 6, 3, 4, 2);
   RunControl ctl;
   ctl.on_iteration = [&](const IterationRecord& rec, const IterationState& st) {
@@ -137,7 +140,8 @@ TEST(TraceTest, CutAtAnyByteReadsBackUpToTheLastWholeBlock) {
 /// A diverged run's status is kept by the trace (the STAT block) and read back; a trace without
 /// a status block (an older writer) reads as completed.
 TEST(TraceTest, StatusRoundTrip) {
-  const auto path = (std::filesystem::temp_directory_path() / "status.trace").string();
+  const auto path =
+      (std::filesystem::temp_directory_path() / ("mdnpg-trace-test-status-" + std::to_string(::getpid()))).string();
   {
     TraceWriter w(path, {{"test", "status"}}, TraceLevel::Summary, 6, 3);
     w.finish(RunStatus{true, 3, 1, 4, "d^t (direction)", std::numeric_limits<double>::infinity()});

@@ -9,9 +9,9 @@
                                 copy the working tree to a scratch folder, build it once, then for
                                 each mutation: apply it, rebuild, run the unit and property tests and
                                 `mdnpg check --suite quick`, restore the file; a mutation is killed
-                                when the build's tests fail or a check verdict line changes, stillborn
+                                when the build's tests fail or a line of the quick check changes, stillborn
                                 when it does not compile, survived otherwise. Writes
-                                tests/mutation/LAST_RESULT.md (and .tsv) in the repository.
+                                tests/mutation/LAST_RESULT.md in the repository.
 
 The mutations live in the list, so a survivor can be triaged there: its line in
 tests/mutation/equivalent.tsv (id and the reason it is equivalent) marks it equivalent; otherwise a
@@ -122,11 +122,15 @@ def sh(cmd, cwd, timeout):
 
 
 def verdicts(text):
-    """The check's verdict lines (label and verdict), the part a mutation must not change."""
-    return [l[:56] for l in text.splitlines() if l and not l.startswith(("summary", " "))]
+    """The check's statement lines (label, verdict, worst ratio, sensitivity, counts): a mutation
+    that changes any of them is noticed (the golden manifest of the full suite pins them too)."""
+    return [l for l in text.splitlines() if l and not l.startswith(("summary", " "))]
 
 
-TESTS = "ctest --preset release -L 'unit|property' --output-on-failure -j2"
+# The unit and property tests, then the golden manifest of the main job's quick outputs (it pins
+# every number of check.json, rate.json and the report, tolerances included).
+TESTS = ("ctest --preset release -L 'unit|property' --output-on-failure -j2 && "
+         "ctest --preset release -R '^cli[.]test_golden_outputs$' --output-on-failure")
 CHECK = "build/bin/mdnpg check --suite quick"
 
 
@@ -139,10 +143,11 @@ def run(args):
         rc, out = sh("cmake --preset release && cmake --build --preset release", src, 7200)
         if rc != 0:
             sys.exit("baseline build failed:\n" + out[-3000:])
-    else:  # refresh the sources of an existing scratch copy
-        for path in sources():
-            shutil.copy2(os.path.join(ROOT, path), os.path.join(src, path))
-        sh("cmake --build --preset release", src, 7200)
+    else:  # refresh an existing scratch copy (sources, tests, data) and rebuild what changed
+        shutil.copytree(ROOT, src, ignore=shutil.ignore_patterns("build", "build-*", ".git"), dirs_exist_ok=True)
+        rc, out = sh("cmake --build --preset release", src, 7200)
+        if rc != 0:
+            sys.exit("the refreshed scratch copy does not build:\n" + out[-3000:])
     rc, base_tests = sh(TESTS, src, args.timeout)
     if rc != 0:
         sys.exit("the unmutated tests fail:\n" + base_tests[-3000:])
@@ -183,7 +188,7 @@ def run(args):
                     _, chk = sh(CHECK, src, args.timeout)
                     changed = [a for a, b in zip(base, verdicts(chk)) if a != b]
                     if changed or len(verdicts(chk)) != len(base):
-                        status, why = "killed", "check verdicts: " + "; ".join(c.strip() for c in changed[:2])
+                        status, why = "killed", "quick check lines: " + "; ".join(c.split("  ")[0] for c in changed[:3])
                     elif r["id"] in equivalent:
                         status, why = "equivalent", equivalent[r["id"]]
                     else:

@@ -226,6 +226,10 @@ TEST(AssumptionChecks, Assumption5PathLocalHoldsGlobalSupIsInfinite) {
   EXPECT_EQ(g.evidence, Evidence::Independent);
   EXPECT_NE(g.witness.find("it passes every finite W"), std::string::npos) << g.witness;
   EXPECT_GE(g.lhs, 2 * c.W_omega_path);  // the certified bound, at the s where it passes 2 W
+  // ... found by bisection: the bound there is the level itself, max(2 W, 1), to the bisection's
+  // 60 halvings (relative 1e-9 covers the s-to-bound amplification e^{H ds}) (mutation 3b05fafb)
+  const double level = std::max(2 * c.W_omega_path, 1.0);
+  EXPECT_NEAR(g.lhs, level, 1e-9 * level) << g.witness;
   std::cout << "assumption 5 global witness: " << g.witness << "\n";
   // The exact Var by B7 equals the enumeration's (independent route).
   const auto& par = *r.models.parametrization;

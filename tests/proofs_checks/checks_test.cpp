@@ -128,6 +128,11 @@ TEST(CheckResultTest, VerdictsAndRatios) {
   EXPECT_EQ(check_le("x", "", 0.999 * kTightRatio, 1.0, tol, "").verdict, Verdict::Holds);
   EXPECT_EQ(check_le("x", "", 0.5 / kVacuousFactor, 1.0, tol, "").verdict, Verdict::Vacuous);
   EXPECT_EQ(check_le("x", "", 2.0 / kVacuousFactor, 1.0, tol, "").verdict, Verdict::Holds);
+  // an identity's score is |lhs - rhs| / tolerance (mutation 7be6b4c0 summed them)
+  EXPECT_EQ(summarize({check_identity("x", "", 1.0, 1.0, 1.0, "")}).worst_ratio, 0.0);
+  EXPECT_EQ(summarize({check_identity("x", "", 1.0, 0.5, 1.0, "")}).worst_ratio, 0.5);
+  // the threshold itself: rhs = kVacuousFactor lhs exactly (1 and 1000) is vacuous (mutation 6cb4a9b9)
+  EXPECT_EQ(check_le("x", "", 1.0, kVacuousFactor, 0.0, "").verdict, Verdict::Vacuous);
   EXPECT_EQ(check_le("x", "", 1e-4, 1.0, tol, "").verdict, Verdict::Vacuous);
   EXPECT_EQ(check_le("x", "", 1.1, 1.0, tol, "").verdict, Verdict::Fails);
   EXPECT_EQ(check_le("x", "", 1.0 + 4 * kUnitRoundoff, 1.0, tol, "").verdict, Verdict::Fails);  // beyond 2u

@@ -3,6 +3,7 @@
 // input that makes the same check independent again (its negative control).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "mdnpg/proofs_checks/assumption_checks.hpp"
@@ -10,6 +11,7 @@
 #include "mdnpg/proofs_checks/suite.hpp"
 #include "mdnpg/proofs_checks/theorem_checks.hpp"
 #include "mdnpg/tabular/random.hpp"
+#include "mdnpg/tabular/text.hpp"
 #include "support/agents.hpp"
 #include "support/graphs.hpp"
 #include "support/models.hpp"
@@ -74,10 +76,23 @@ TEST(EvidenceTest, EqDIsStructuralAtTheSuitesConstantsAndIsAlsoEvaluatedWhereItC
             static_cast<int>(r.states.size()));  // at eps' in (G/sqrt2, G - lambda_max]
   EXPECT_EQ(s.support, Evidence::Independent);
   EXPECT_EQ(s.violations, 0) << s.worst.witness;
+  // the note names the coefficient that makes it structural (mutation 51b3cd59)
+  ASSERT_EQ(s.evidence_notes.size(), 1u);
+  EXPECT_NE(s.evidence_notes[0].find("= " + format_value(c.G * c.G / (2 * c.mu_F * c.mu_F)) + " >= 1"),
+            std::string::npos)
+      << s.evidence_notes[0];
+  double lambda_max = 0;
+  for (const auto& st : r.states)
+    for (Eigen::Index i = 0; i < st.exact.agent.rows(); ++i) lambda_max = std::max(lambda_max, st.exact.agent(i, 1));
   for (const auto& x : res)
     if (x.evidence == Evidence::Independent) {
-      EXPECT_NE(x.witness.find("re-preconditioned at eps'"), std::string::npos);
+      const auto at = x.witness.find("re-preconditioned at eps' = ");
+      ASSERT_NE(at, std::string::npos);
       EXPECT_GT(x.ratio, 0.0);  // the inequality has content there: lhs > 0
+      // eps' keeps the premise eig of H: lambda_max(F) + eps' <= G, and G^2/(2 eps'^2) < 1 (mutation 120f936a)
+      const double eps = std::stod(x.witness.substr(at + 28));
+      EXPECT_LE(lambda_max + eps, c.G);
+      EXPECT_GT(eps, c.G / std::sqrt(2.0));
     }
   // mu_F overstated 100x: the coefficient drops below 1, so nothing is structural, and it fails
   auto bad = c;
@@ -92,6 +107,8 @@ TEST(EvidenceTest, EigOfHIsStructuralForTabularSoftmaxUntilGFallsBelowOneHalfPlu
   auto c = paper_constants(r);
   EXPECT_EQ(summarize(check_eig_of_h(r, c)).support, Evidence::Structural);
   EXPECT_EQ(summarize(check_fisher_norm_le_G(r, c)).support, Evidence::Structural);
+  c.G = 0.5 + c.mu_F;  // at the threshold 1/2 + eps it still cannot fail (mutation f3c449fb)
+  EXPECT_EQ(summarize(check_eig_of_h(r, c)).support, Evidence::Structural);
   c.G = 0.5 + c.mu_F - 1e-3;  // below the structural threshold 1/2 + eps: evidence again
   EXPECT_EQ(summarize(check_eig_of_h(r, c)).support, Evidence::Independent);
 }
@@ -163,6 +180,32 @@ TEST(EvidenceTest, LocalisedOmegaVarianceBoundHoldsInItsBoxAndFailsOutside) {
   EXPECT_GT(corner, box_omega_variance_bound(A, 0.5, H));  // the understated box is exceeded
   // r_R = 1 at R = 0: one policy, omega = 1
   EXPECT_EQ(box_omega_variance_bound(A, 0.0, H), 0.0);
+}
+
+// The localisation radius is the largest |theta| over every iterate theta^0..theta^T and theta^{T+1}
+// (mutation 719f3617 took the min with theta^{T+1}).
+TEST(EvidenceTest, LocalisationRadiusCoversEveryIterate) {
+  auto r = evidence_run(test::ring_W(5));
+  double R = r.theta_final.cwiseAbs().maxCoeff();
+  for (const auto& st : r.states) R = std::max(R, st.theta.cwiseAbs().maxCoeff());
+  EXPECT_EQ(localisation_radius(r), R);
+  r.theta_final(0, 0) = 10 * R;  // a final iterate beyond all the others sets the box
+  EXPECT_EQ(localisation_radius(r), 10 * R);
+}
+
+// The localised Theorem needs only two runs for its interval (mutation 3b491601 asked for three).
+TEST(EvidenceTest, LocalisedTheoremBoundOnTheSmallestEnsemble) {
+  Ensemble e;
+  e.description = "two tiny runs";
+  for (std::uint64_t seed : {1u, 2u}) {
+    auto r = evidence_run(test::ring_W(5));
+    r.options.seed = seed;
+    e.runs.push_back(std::move(r));
+  }
+  const auto res = check_theorem_localised_bound(e);
+  ASSERT_EQ(res.size(), 1u);
+  EXPECT_EQ(res[0].samples, 2);
+  EXPECT_NE(res[0].verdict, Verdict::Fails) << res[0].witness;
 }
 
 }  // namespace

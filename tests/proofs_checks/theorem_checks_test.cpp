@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "mdnpg/proofs_checks/theorem_checks.hpp"
+#include "mdnpg/tabular/text.hpp"
 #include "support/graphs.hpp"
 #include "support/models.hpp"
 
@@ -128,6 +129,19 @@ TEST(TheoremChecksTest, SteadyStateRemark) {
   for (const auto& x : check_steady_state_decreases_in_n("ring", rho_ring, 16, 1.0, 20.0))
     ring_fails |= x.verdict == Verdict::Fails;
   EXPECT_TRUE(ring_fails);
+  // The rho-term relative to the 1/n term, by hand at n_max = 16 on the ring, beta = 0.1 -> 0.01:
+  // (352 b^2/g^2 + 704 b^3/g^2)/(152 b/n) with g = 1 - rho^2 (mutation 06311692 used 1 + rho^2).
+  const double g = 1 - rho_ring(16) * rho_ring(16);
+  auto rel = [&](double b) { return (352 * b * b / (g * g) + 704 * b * b * b / (g * g)) / (152 * b / 16); };
+  int seen = 0;
+  for (const auto& x : check_steady_state_decreases_in_n("ring", rho_ring, 16, 1.0, 20.0))
+    if (x.equation.rfind("rho-term", 0) == 0 &&
+        x.witness.find("beta = " + format_value(0.1) + " ->") != std::string::npos) {
+      ++seen;
+      EXPECT_NEAR(x.rhs, rel(0.1), 1e-12 * rel(0.1));
+      EXPECT_NEAR(x.lhs, rel(0.01), 1e-12 * rel(0.01));
+    }
+  EXPECT_EQ(seen, 1);
   EXPECT_NEAR(rho_ring(5), 1.0 / 3 + 2.0 / 3 * std::cos(2 * M_PI / 5), 1e-15);
   EXPECT_NEAR(rho_ring(4), 1.0 / 3, 1e-15);
 }
