@@ -134,6 +134,24 @@ TESTS = ("ctest --preset release -L 'unit|property' --output-on-failure -j2 && "
 CHECK = "build/bin/mdnpg check --suite quick"
 
 
+def refresh(src):
+    """Copy every file of the tree whose bytes differ from the scratch copy's, with a new mtime
+    (shutil.copy, not copy2: an old mtime would leave the scratch build's objects current)."""
+    for dirpath, dirs, files in os.walk(ROOT):
+        dirs[:] = [d for d in dirs if d != ".git" and not d.startswith("build")]
+        for f in files:
+            a = os.path.join(dirpath, f)
+            b = os.path.join(src, os.path.relpath(a, ROOT))
+            with open(a, "rb") as fa:
+                data = fa.read()
+            if os.path.exists(b):
+                with open(b, "rb") as fb:
+                    if fb.read() == data:
+                        continue
+            os.makedirs(os.path.dirname(b), exist_ok=True)
+            shutil.copy(a, b)
+
+
 def run(args):
     scratch = os.path.abspath(args.scratch)
     src = os.path.join(scratch, "src")
@@ -144,7 +162,7 @@ def run(args):
         if rc != 0:
             sys.exit("baseline build failed:\n" + out[-3000:])
     else:  # refresh an existing scratch copy (sources, tests, data) and rebuild what changed
-        shutil.copytree(ROOT, src, ignore=shutil.ignore_patterns("build", "build-*", ".git"), dirs_exist_ok=True)
+        refresh(src)
         rc, out = sh("cmake --build --preset release", src, 7200)
         if rc != 0:
             sys.exit("the refreshed scratch copy does not build:\n" + out[-3000:])
@@ -208,7 +226,7 @@ def write_result(results, args):
     for _, s, _ in results:
         counts[s] = counts.get(s, 0) + 1
     stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
-    with open(os.path.join(HERE, "LAST_RESULT.md"), "w", encoding="utf-8") as fh:
+    with open(args.result, "w", encoding="utf-8") as fh:
         fh.write(f"# Last mutation run ({stamp})\n\n")
         fh.write(f"Command: `python3 tests/mutation/mutate.py run" + (f" --only '{args.only}'" if args.only else "") +
                  (f" --limit {args.limit}" if args.limit else "") + "`\n\n")
@@ -216,7 +234,7 @@ def write_result(results, args):
         fh.write("| id | file:line | rule | status | evidence |\n| --- | --- | --- | --- | --- |\n")
         for r, s, why in results:
             fh.write(f"| {r['id']} | {r['file']}:{r['line']} | {r['rule']} | {s} | {why.replace('|', '/')} |\n")
-    print("wrote", os.path.join(HERE, "LAST_RESULT.md"), counts)
+    print("wrote", args.result, counts)
 
 
 def main():
@@ -228,6 +246,7 @@ def main():
     r.add_argument("--limit", type=int, default=0)
     r.add_argument("--scratch", default="/tmp/mdnpg-mutants")
     r.add_argument("--timeout", type=int, default=1800)
+    r.add_argument("--result", default=os.path.join(HERE, "LAST_RESULT.md"), help="where to write the result table")
     a = ap.parse_args()
     generate() if a.cmd == "generate" else run(a)
 

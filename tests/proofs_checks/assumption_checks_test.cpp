@@ -11,6 +11,8 @@
 #include "mdnpg/proofs_checks/suite.hpp"
 #include "mdnpg/tabular/enumeration.hpp"
 #include "mdnpg/tabular/exact.hpp"
+#include "mdnpg/tabular/random.hpp"
+#include "support/common.hpp"
 #include "support/graphs.hpp"
 #include "support/models.hpp"
 #include "support/agents.hpp"
@@ -320,6 +322,25 @@ TEST(AssumptionChecks, Assumption4NegativeControl) {
   const double eps = r.options.preconditioner.damping;
   EXPECT_EQ(summarize(only(check_assumption_4(r, 2 * eps, eps), "(damped)")).violations,
             static_cast<int>(r.states.size() * 5));
+}
+
+// The null-vector residual is evidence, not a constant 0: for a log-linear policy whose features
+// do not sum to a constant over the support, the indicator of the support is no null vector of F
+// and the residual is of the size of F (mutation fa6787fc reported min instead of max, always 0).
+TEST(AssumptionChecks, Assumption4NullVectorResidualIsNonzeroWithoutTheSoftmaxSymmetry) {
+  const auto& mdp = run().models.mdps[0];
+  std::vector<double> features(static_cast<std::size_t>(mdp.num_states() * mdp.num_actions() * 2));
+  Rng rng(17);
+  for (auto& f : features) f = rng.uniform(-1, 1);
+  const auto par = tabular::SoftmaxParametrization::log_linear(mdp.num_states(), mdp.num_actions(), 2, features);
+  const tabular::SoftmaxPolicy<double> pol(par, {0.3, -0.2});
+  const auto [lmin, lmax] = fisher_eigen_range(mdp, pol);
+  EXPECT_GT(lmin, 0.0);  // no null vector at all
+  EXPECT_GT(fisher_null_residual(mdp, pol), 1e-3 * lmax);
+  // and the tabular softmax residual is at rounding level (the identity the check states)
+  const auto& r = run();
+  const tabular::SoftmaxPolicy<double> tab(r.models.parametrization, test::random_theta(3, 6));
+  EXPECT_LE(fisher_null_residual(mdp, tab), 64 * test::kU);
 }
 
 // ---------------------------------------------------------------- lemma 1 (i)
