@@ -19,20 +19,8 @@ using detail::append;
 /// new runs' own constants.
 Ensemble inside_conditions(const Ensemble& base) {
   const auto& r0 = base.runs.front();
-  const auto k = theorem_constants(paper_constants(r0), r0, delta_upper_bound(r0), false);
-  Ensemble e;
-  auto o = r0.options;
-  o.step_size = 0.5 * k.eta_max;
-  o.momentum = 0.5 / k.n;
-  o.batch_size = 1;
-  e.description = base.description + " at Theorem-admissible eta = eta_max/2 = " + format_value(o.step_size) +
-                  ", beta = 1/(2n) = " + format_value(o.momentum);
-  for (std::size_t j = 0; j < base.runs.size(); ++j) {
-    o.seed = base.runs[j].options.seed;
-    e.runs.push_back(
-        make_run_instance(r0.models, r0.W, o, r0.theta0, e.description + ", seed " + std::to_string(o.seed)));
-  }
-  return e;
+  return rerun_inside_conditions(base, theorem_constants(paper_constants(r0), r0, delta_upper_bound(r0), false),
+                                 "(Theorem-admissible, path-local constants)");
 }
 
 template <class F>

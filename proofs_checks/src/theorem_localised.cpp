@@ -72,20 +72,8 @@ Ensemble localised_inside_conditions(const Ensemble& base, double margin, double
   for (double x : r0.theta0) R = std::max(R, std::abs(x));
   R += margin;
   *R_out = R;
-  const auto k = localised_theorem_constants(paper_constants(r0), r0, R);
-  Ensemble e;
-  auto o = r0.options;
-  o.step_size = 0.5 * k.eta_max;
-  o.momentum = 0.5 / k.n;
-  o.batch_size = 1;
-  e.description = base.description + " at eta = eta_max/2 = " + format_value(o.step_size) +
-                  " of the box ||theta||_inf <= " + format_value(R) + ", beta = 1/(2n)";
-  for (const auto& b : base.runs) {
-    o.seed = b.options.seed;
-    e.runs.push_back(
-        make_run_instance(r0.models, r0.W, o, r0.theta0, e.description + ", seed " + std::to_string(o.seed)));
-  }
-  return e;
+  return rerun_inside_conditions(base, localised_theorem_constants(paper_constants(r0), r0, R),
+                                 "of the box ||theta||_inf <= " + format_value(R));
 }
 
 std::vector<CheckResult> check_theorem_localised_bound(const Ensemble& base) {

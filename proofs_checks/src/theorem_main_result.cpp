@@ -51,6 +51,23 @@ std::vector<CheckResult> check_theorem_invoked_conditions(const TheoremConstants
   return out;
 }
 
+Ensemble rerun_inside_conditions(const Ensemble& base, const TheoremConstants& k, const std::string& where) {
+  const auto& r0 = base.runs.front();
+  Ensemble e;
+  auto o = r0.options;
+  o.step_size = 0.5 * k.eta_max;
+  o.momentum = 0.5 / k.n;
+  o.batch_size = 1;
+  e.description = base.description + " at eta = eta_max/2 = " + format_value(o.step_size) + " " + where +
+                  ", beta = 1/(2n) = " + format_value(o.momentum);
+  for (const auto& b : base.runs) {
+    o.seed = b.options.seed;
+    e.runs.push_back(
+        make_run_instance(r0.models, r0.W, o, r0.theta0, e.description + ", seed " + std::to_string(o.seed)));
+  }
+  return e;
+}
+
 std::vector<CheckResult> check_theorem_bound(const Ensemble& e, const std::string& label, bool require_conditions) {
   std::vector<CheckResult> out;
   if (e.runs.size() < 2) return out;

@@ -76,6 +76,10 @@ double corollary_bound_consistent(const TheoremConstants& k, double T);
 /// error Y). Labels: `main result: conditions (global constants)` for the global form (only the
 /// existence of eta: with W_omega = +inf there is none), `main result: invoked conditions` otherwise.
 std::vector<CheckResult> check_theorem_invoked_conditions(const TheoremConstants& k, const std::string& witness);
+/// base's runs rerun (its first run's models, W and theta^0, each run's seed) at eta = eta_max/2
+/// and beta = 1/(2n) of the constants k, B = 1: inside k's conditions, since
+/// beta_min(eta_max/2) = 1/(4n). `where` names the constants in the description.
+Ensemble rerun_inside_conditions(const Ensemble& base, const TheoremConstants& k, const std::string& where);
 /// `main result` [MC]: E[(1/(n(T+1))) sum_{i,t} ||grad V(theta_i^t)||^2] <= the Theorem's bound,
 /// on an ensemble; NotApplicable (with the reason) for runs outside the Theorem's conditions on
 /// eta and beta with the ensemble's path-local constants. `label` lets the outside-condition
