@@ -343,6 +343,29 @@ TEST(AssumptionChecks, Assumption4NullVectorResidualIsNonzeroWithoutTheSoftmaxSy
   EXPECT_LE(fisher_null_residual(mdp, tab), 64 * test::kU);
 }
 
+// The null-vector identity's tolerance 8 A u lambda_max is what a wide action space needs: with
+// A = 64 each entry of F v sums 64 rounded terms, and the residual exceeds u lambda_max / 8 (the
+// allowance of mutation afcdd63e, 8/A u lambda_max) while staying within the derived one.
+TEST(AssumptionChecks, Assumption4NullVectorToleranceCoversAWideActionSpace) {
+  core::AgentModels m;
+  m.mdps.push_back(test::random_tiny_mdp(23, {.S = 3, .A = 64, .H = 4}));
+  m.parametrization = tabular::SoftmaxParametrization::tabular(3, 64);
+  core::MdnpgOptions o;
+  o.iterations = 2;
+  o.step_size = 0.05;
+  o.seed = 3;
+  o.preconditioner.damping = 0.1;
+  const auto r = make_run_instance(m, Eigen::MatrixXd::Identity(1, 1), o, test::random_theta(9, 3 * 64), "A = 64");
+  std::vector<CheckResult> null_identity;
+  for (const auto& x : check_assumption_4(r, 0.1, 0.1))
+    if (x.equation.rfind("F_i v = 0", 0) == 0) null_identity.push_back(x);
+  const auto s = summarize(null_identity);
+  EXPECT_EQ(s.violations, 0) << s.worst.witness;
+  double worst = 0;
+  for (const auto& x : null_identity) worst = std::max(worst, x.lhs / (x.tolerance / (8.0 * 64)));  // in u lambda_max
+  EXPECT_GT(worst, 1.0 / 8) << "the residual in units of u lambda_max";
+}
+
 // ---------------------------------------------------------------- lemma 1 (i)
 TEST(AssumptionChecks, Lemma1iSmoothnessHoldsAndIsVacuous) {
   const auto& r = run();
