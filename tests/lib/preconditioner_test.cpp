@@ -128,5 +128,20 @@ TEST(PreconditionerTest, IdentityIsMdpgtAndOptionsAreValidated) {
                InvalidInput);
 }
 
+// The pseudo-inverse's relative cutoff is refused outside (0, 1), its ends included: a cutoff of 1
+// would drop every eigenvalue but the largest (mutation 182b6e87 accepted it).
+TEST(PreconditionerTest, PseudoInverseCutoffMustLieStrictlyInsideZeroOne) {
+  PreconditionerOptions o;
+  o.kind = PreconditionerKind::FisherPseudoInverse;
+  for (double c : {0.0, 1.0, -1e-3, 1.5, std::nan("")}) {
+    o.pinv_cutoff = c;
+    EXPECT_THROW(validate(o), InvalidInput) << c;
+  }
+  for (double c : {1e-12, 0.5, 1 - 1e-12}) {
+    o.pinv_cutoff = c;
+    EXPECT_NO_THROW(validate(o)) << c;
+  }
+}
+
 }  // namespace
 }  // namespace mdnpg::core
