@@ -2,6 +2,8 @@
 // kind, verdict, worst ratio and a link to its witness, then one witness entry per statement.
 #include <cmath>
 #include <map>
+#include <utility>
+#include <vector>
 #include <sstream>
 
 #include "json_reader.hpp"
@@ -46,36 +48,40 @@ std::string witness_text(const Reader& r, const json& s, const std::string& p, c
   return os.str();
 }
 
-/// "N statements." then the verdict counts per role, as `mdnpg check` prints them.
-std::string counts_text(std::size_t statements, std::map<std::string, std::map<std::string, int>>& counts) {
-  std::string summary = std::to_string(statements) + " statements.";
-  const std::pair<const char*, const char*> roles[] = {
-      {"claim", "Claims of the paper (a failure is a finding about the paper)"},
-      {"condition", "Conditions of results on the suite's parameters (a failure: the run is outside the result)"},
-      {"informative", "Bounds evaluated outside their conditions (not claimed by the paper)"}};
-  for (const auto& [role, meaning] : roles) {
-    if (!counts.count(role)) continue;
-    summary += std::string(" ") + meaning + ":";
-    for (const auto& [v, c] : counts[role]) summary += " " + std::to_string(c) + " " + v + ";";
+using VerdictCounts = std::map<std::string, std::map<std::string, int>>;  // group -> verdict -> count
+using GroupMeanings = std::vector<std::pair<const char*, const char*>>;
+
+/// " <meaning>: k verdict; ..." for each group of `groups` present in `counts`, in that order.
+std::string grouped_counts(const GroupMeanings& groups, const VerdictCounts& counts) {
+  std::string text;
+  for (const auto& [group, meaning] : groups) {
+    if (!counts.count(group)) continue;
+    text += std::string(" ") + meaning + ":";
+    for (const auto& [v, c] : counts.at(group)) text += " " + std::to_string(c) + " " + v + ";";
   }
-  return summary;
+  return text;
+}
+
+/// "N statements." then the verdict counts per role, as `mdnpg check` prints them.
+std::string counts_text(std::size_t statements, const VerdictCounts& counts) {
+  return std::to_string(statements) + " statements." +
+         grouped_counts({{"claim", "Claims of the paper (a failure is a finding about the paper)"},
+                         {"condition",
+                          "Conditions of results on the suite's parameters (a failure: the run is outside the result)"},
+                         {"informative", "Bounds evaluated outside their conditions (not claimed by the paper)"}},
+                        counts);
 }
 
 /// The verdicts counted by the evidence they rest on: only independent evidence is support.
-std::string support_text(std::map<std::string, std::map<std::string, int>>& counts) {
-  std::string text = "By the evidence each verdict rests on (proofs_checks/README.md, evidence classes):";
-  const std::pair<const char*, const char*> classes[] = {
-      {"independent", "independent (two routes sharing no code below the statement; the only support)"},
-      {"condition", "condition (arithmetic on parameters)"},
-      {"structural", "structural only (cannot fail at these constants; not support)"},
-      {"consistency", "consistency only (one route on both sides; not support)"},
-      {"unrecorded", "evidence not recorded (a check.json from before the evidence classes)"}};
-  for (const auto& [cls, meaning] : classes) {
-    if (!counts.count(cls)) continue;
-    text += std::string(" ") + meaning + ":";
-    for (const auto& [v, c] : counts[cls]) text += " " + std::to_string(c) + " " + v + ";";
-  }
-  return text;
+std::string support_text(const VerdictCounts& counts) {
+  return "By the evidence each verdict rests on (proofs_checks/README.md, evidence classes):" +
+         grouped_counts(
+             {{"independent", "independent (two routes sharing no code below the statement; the only support)"},
+              {"condition", "condition (arithmetic on parameters)"},
+              {"structural", "structural only (cannot fail at these constants; not support)"},
+              {"consistency", "consistency only (one route on both sides; not support)"},
+              {"unrecorded", "evidence not recorded (a check.json from before the evidence classes)"}},
+             counts);
 }
 }  // namespace
 

@@ -68,16 +68,6 @@ double run_rate_control(const RateStudyOptions& o, const RateControlOptions& c, 
   return sum / static_cast<double>(T + 1);
 }
 
-double per_seed_sd(const SlopeEstimate& e) {
-  const auto S = e.per_seed_slopes.size();
-  if (S < 2) return std::numeric_limits<double>::quiet_NaN();
-  double m = 0, v = 0;
-  for (double b : e.per_seed_slopes) m += b;
-  m /= static_cast<double>(S);
-  for (double b : e.per_seed_slopes) v += (b - m) * (b - m);
-  return std::sqrt(v / static_cast<double>(S - 1));
-}
-
 int seeds_to_separate(double sd) {
   if (!(sd >= 0) || !std::isfinite(sd)) throw std::invalid_argument("seeds_to_separate: sd must be finite and >= 0");
   if (sd == 0) return 2;
@@ -129,7 +119,7 @@ std::vector<RateControlResult> run_rate_controls(const RateStudyOptions& o, cons
       r.verdict = r.passed ? "does not reject -2/3, as its known rate -2/3 requires"
                            : "rejects -2/3 although its rate is -2/3: the fit is biased at this T grid";
     }
-    const double sd = per_seed_sd(r.estimate);
+    const double sd = r.estimate.per_seed_sd;
     r.seeds_needed = std::isfinite(sd) ? seeds_to_separate(sd) : 0;
     out.push_back(std::move(r));
   }

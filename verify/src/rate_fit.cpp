@@ -55,6 +55,7 @@ SlopeEstimate estimate_slope(const std::vector<std::pair<std::vector<double>, st
   double var = 0;
   for (double b : e.per_seed_slopes) var += (b - e.slope) * (b - e.slope);
   var /= S - 1;
+  e.per_seed_sd = std::sqrt(var);
   const boost::math::students_t dist(S - 1);
   const double q = boost::math::quantile(boost::math::complement(dist, (1 - confidence) / 2));
   const double half = q * std::sqrt(var / S);

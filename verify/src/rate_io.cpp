@@ -166,7 +166,7 @@ reports::RateDocument rate_document(const RateStudyOptions& o, const RateStudyRe
     // The power analysis of the study's own nT fits: the seeds their measured spread needs.
     for (const auto& f : r.fits) {
       if (f.kind != "nT") continue;
-      const double sd = per_seed_sd(f.estimate);
+      const double sd = f.estimate.per_seed_sd;
       c.power.push_back({to_string(f.algorithm) + " " + f.topology, sd, std::isfinite(sd) ? seeds_to_separate(sd) : 0});
     }
     d.controls = std::move(c);

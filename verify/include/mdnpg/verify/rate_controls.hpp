@@ -72,8 +72,6 @@ double run_rate_control(const RateStudyOptions& o, const RateControlOptions& c, 
 /// The smallest S >= 2 with t_{0.975,S-1} sd / sqrt(S) < kSeparationHalfGap; kMaxSeedsNeeded + 1
 /// when none up to kMaxSeedsNeeded; 2 when sd = 0. sd must be finite and >= 0.
 int seeds_to_separate(double per_seed_sd);
-/// Sample standard deviation of the per-seed slopes (NaN for fewer than 2).
-double per_seed_sd(const SlopeEstimate& e);
 
 struct RateControlResult {
   RateControlKind kind;

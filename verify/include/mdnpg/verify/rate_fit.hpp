@@ -2,6 +2,7 @@
 // fits over a sweep's cells: in nT, in T at fixed n, in n at fixed T.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,6 +36,7 @@ struct SlopeEstimate {
   double ci_low = 0, ci_high = 0;  ///< 95% Student-t interval for the slope (NaN when S < 2)
   int seeds = 0;
   std::vector<double> per_seed_slopes;
+  double per_seed_sd = std::numeric_limits<double>::quiet_NaN();  ///< sample sd of per_seed_slopes (NaN when S < 2)
 };
 /// per_seed[s] = (x, y) points of seed s (the same design in every seed).
 SlopeEstimate estimate_slope(const std::vector<std::pair<std::vector<double>, std::vector<double>>>& per_seed,
