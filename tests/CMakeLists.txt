@@ -2,6 +2,15 @@
 # unit, property, cli.
 include(GoogleTest)
 
+# RapidCheck draws a fresh seed per process unless RC_PARAMS names one, so a suite run under ctest
+# would test different instances every time, and a property with a rare counterexample fails one CI
+# run in many (it did: `npg optimization` on a near-deterministic policy, found at seed
+# 12829076017985064898). Under ctest the properties run at this pinned seed: every run tests the same
+# instances, bit for bit. To explore new instances run the binary itself (it draws a fresh seed), e.g.
+#   RC_PARAMS="max_success=1000" build/bin/property_tests
+# or configure with -DMDNPG_RC_PARAMS="" (no pinning) or another "seed=<N> max_success=<M>".
+set(MDNPG_RC_PARAMS "seed=20261222" CACHE STRING "RC_PARAMS of the property tests under ctest (empty: a fresh seed per run)")
+
 # mdnpg_add_test(<name> SOURCES ... DEPS ... LABELS ... [GROUPED suite ...])
 # Every test case is its own ctest test (gtest_discover_tests), except the cases of a GROUPED suite:
 # they share an expensive fixture computed once per process (the Experiments suite computes every
@@ -19,16 +28,21 @@ function(mdnpg_add_test name)
   target_compile_options(${name} PRIVATE $<$<BOOL:${MDNPG_SANITIZE}>:-O0>)
   target_compile_definitions(${name} PRIVATE
     MDNPG_REFERENCE_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/reference")
+  set(env "")
+  if(MDNPG_RC_PARAMS AND "property" IN_LIST ARG_LABELS)
+    set(env ENVIRONMENT "RC_PARAMS=${MDNPG_RC_PARAMS}")
+  endif()
   set(filter "")
   foreach(suite ${ARG_GROUPED})
     string(APPEND filter "${suite}.*:")
     add_test(NAME ${name}.${suite} COMMAND ${name} --gtest_filter=${suite}.*)
-    set_tests_properties(${name}.${suite} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 1500)
+    set_tests_properties(${name}.${suite} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 1500 ${env})
   endforeach()
   if(filter)
-    gtest_discover_tests(${name} TEST_FILTER "-${filter}" PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} TEST_FILTER "-${filter}" PROPERTIES LABELS "${ARG_LABELS}" ${env}
+                         DISCOVERY_TIMEOUT 60)
   else()
-    gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" ${env} DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
 

@@ -7,11 +7,18 @@
 // As written, the two problems agree to second order iff KL(p_theta || p_{theta+delta}) ~ delta^T F delta.
 // Computed per point, for a random unit direction u (from the seed) and delta = s u:
 //   r_c(s) = KL(s) / (c s^2 u^T F u), KL exact (B9, tabular::trajectory_kl), for c = 1 (the paper's
-//   quadratic) and c = 1/2 (the second-order Taylor term), at s = 1e-2, 2e-2, 4e-2; the limit is
+//   quadratic) and c = 1/2 (the second-order Taylor term), at s = s0, 2 s0, 4 s0; the limit is
 //   estimated by second-order Richardson, r** = (8 r(s) - 6 r(2s) + r(4s))/3 (removes the O(s) and
 //   O(s^2) terms), and compared with 1. The tolerance is |r(s) - r(2s)| + |r* - r**| (the sizes of the
 //   first- and second-order terms, r* = 2 r(s) - r(2s), which bound the O(s^3) remainder at this s)
 //   plus 5 times the rounding of KL (relative 8 H A u (1 + max|log pi|) / KL).
+// The base step s0 is the one of 1e-3, 1e-2, 1e-1 with the smallest tolerance: a near-deterministic
+// policy has u^T F u ~ 1e-9, where KL(1e-2) ~ 1e-13 is at the rounding level of its terms and only a
+// larger step resolves the limit; a strongly curved direction needs the smaller one.
+// Power: the two constants differ by a factor 2, so r_1 is 1 under the paper's quadratic and 1/2
+// under the Taylor term (r_{1/2}: 1 and 2). A point whose tolerance reaches half-way to the other
+// constant's value (1/4 for c = 1, 1/2 for c = 1/2) cannot tell them apart: it is Inconclusive (it
+// neither supports nor refutes either form), never "holds".
 // Range condition: ||F F^+ grad V - grad V|| with F F^+ = U_r U_r^T from the SVD (singular values
 // above d eps sigma_max), tolerance 16 d u ||grad V||. It holds for every softmax policy (grad V
 // and range(F) both lie in span{psi(s,a): (s,a) reachable}), so its negative control is a gradient
@@ -57,8 +64,6 @@ std::vector<CheckResult> check_npg_optimization(const std::vector<ModelPoint>& p
       for (std::size_t k = 0; k < th.size(); ++k) th[k] += s * dir(static_cast<Eigen::Index>(k));
       return tabular::trajectory_kl(pt.mdp, pol, tabular::SoftmaxPolicy<double>(pt.param, th));
     };
-    const double s = 1e-2;
-    const double kl1 = kl_at(s), kl2 = kl_at(2 * s), kl4 = kl_at(4 * s), kl10 = kl_at(10 * s), kl01 = kl_at(0.1 * s);
     // Rounding of the exact KL: each term pi_p(a|s)(log pi_p - log pi_q) carries the rounding of the
     // log-probabilities, u (1 + max |log pi|), not of the difference: absolute 8 H A u (1 + Lmax) in
     // total (the weights d_h(s) pi(a|s) sum to H), relative to KL(s).
@@ -71,23 +76,46 @@ std::vector<CheckResult> check_npg_optimization(const std::vector<ModelPoint>& p
       }
     }
     const double H = pt.mdp.horizon(), A = pt.mdp.num_actions();
-    const double round_rel = 8 * H * A * u * (1 + Lmax) / std::max(kl1, std::numeric_limits<double>::min());
-    for (double c : {1.0, 0.5}) {
+    const double kl_rounding = 8 * H * A * u * (1 + Lmax);
+    // The Richardson estimate of r_c's limit from base step s0, with its tolerance.
+    struct Limit {
+      double s0, r1, r2, r4, estimate, tolerance;
+    };
+    const auto limit_at = [&](double s0, double c) {
+      const double kl1 = kl_at(s0), kl2 = kl_at(2 * s0), kl4 = kl_at(4 * s0);
       const auto ratio = [&](double kl, double step) { return kl / (c * step * step * uFu); };
-      const double r1 = ratio(kl1, s), r2 = ratio(kl2, 2 * s), r4 = ratio(kl4, 4 * s);
+      Limit l{s0, ratio(kl1, s0), ratio(kl2, 2 * s0), ratio(kl4, 4 * s0), 0, 0};
       // r(s) = r0 + c1 s + c2 s^2 + O(s^3): first-order Richardson 2 r(s) - r(2s) removes c1,
       // second-order (8 r(s) - 6 r(2s) + r(4s))/3 removes c1 and c2.
-      const double rstar = 2 * r1 - r2, rstar2 = (8 * r1 - 6 * r2 + r4) / 3;
-      const double tol = std::abs(r1 - r2) + std::abs(rstar - rstar2) + 5 * round_rel;
+      const double rstar = 2 * l.r1 - l.r2;
+      l.estimate = (8 * l.r1 - 6 * l.r2 + l.r4) / 3;
+      const double round_rel = kl_rounding / std::max(kl1, std::numeric_limits<double>::min());
+      l.tolerance = std::abs(l.r1 - l.r2) + std::abs(rstar - l.estimate) + 5 * round_rel;
+      if (!std::isfinite(l.tolerance)) l.tolerance = INFINITY;
+      return l;
+    };
+    for (double c : {1.0, 0.5}) {
+      Limit best = limit_at(1e-3, c);
+      for (double s0 : {1e-2, 1e-1}) {
+        const Limit l = limit_at(s0, c);
+        if (l.tolerance < best.tolerance) best = l;
+      }
       const std::string eq =
           c == 1.0 ? "lim_{s->0} KL(p_theta || p_{theta+s u}) / ((s u)^T F (s u)) = 1 (the paper's quadratic)"
                    : "lim_{s->0} KL(p_theta || p_{theta+s u}) / ((1/2)(s u)^T F (s u)) = 1 (second-order Taylor)";
-      out.push_back(
-          check_identity("npg optimization", eq, rstar2, 1.0, tol,
-                         pt.where + "; u random unit (seed " + std::to_string(seed) + ", #" + std::to_string(idx - 1) +
-                             "); ratio at s = 1e-1, 4e-2, 2e-2, 1e-2, 1e-3: " + format_value(ratio(kl10, 10 * s)) +
-                             ", " + format_value(r4) + ", " + format_value(r2) + ", " + format_value(r1) + ", " +
-                             format_value(ratio(kl01, 0.1 * s)) + "; u^T F u = " + format_value(uFu)));
+      std::string where = pt.where + "; u random unit (seed " + std::to_string(seed) + ", #" + std::to_string(idx - 1) +
+                          "); base step s0 = " + format_value(best.s0) +
+                          ", ratio at s0, 2 s0, 4 s0: " + format_value(best.r1) + ", " + format_value(best.r2) + ", " +
+                          format_value(best.r4) + "; u^T F u = " + format_value(uFu);
+      auto r = check_identity("npg optimization", eq, best.estimate, 1.0, best.tolerance, where);
+      // Half the distance from 1 to the other constant's value of r_c (1/2 for c = 1, 2 for c = 1/2).
+      const double half_way = 0.5 * std::abs(1.0 - (c == 1.0 ? 0.5 : 2.0));
+      if (!(best.tolerance < half_way)) {
+        r.verdict = Verdict::Inconclusive;
+        r.witness += "; tolerance " + format_value(best.tolerance) + " >= " + format_value(half_way) +
+                     " (half-way to the other constant): this point cannot tell the two quadratics apart";
+      }
+      out.push_back(std::move(r));
     }
   }
   return out;

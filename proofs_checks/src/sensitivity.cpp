@@ -8,7 +8,9 @@
 namespace mdnpg::proofs_checks {
 
 std::optional<bool> holds_with_bound_scaled(const CheckResult& r, double f) {
-  if (r.verdict == Verdict::NotApplicable || r.kind == CheckKind::MonteCarloInequality) return std::nullopt;
+  if (r.verdict == Verdict::NotApplicable || r.verdict == Verdict::Inconclusive ||
+      r.kind == CheckKind::MonteCarloInequality)
+    return std::nullopt;
   if (r.kind == CheckKind::Identity) return identity_holds(r.lhs, r.rhs, f * r.tolerance);
   return le_holds(r.lhs, f * r.rhs, r.tolerance);
 }

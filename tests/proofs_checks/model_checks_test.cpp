@@ -120,6 +120,27 @@ TEST(ModelChecksTest, NpgOptimizationQuadraticIsOffByOneHalf) {
   EXPECT_EQ(wrong.violations, 3);
 }
 
+// A near-deterministic policy (theta scaled by 60: u^T F u ~ 1e-25) puts KL at the rounding level of
+// its terms at every base step: the limit's error bar reaches half-way to the other constant, so
+// neither form is supported nor refuted (Inconclusive, not "holds"). The same point at scale 1 is
+// decisive (the control of the control).
+TEST(ModelChecksTest, NpgOptimizationIsInconclusiveWhereKlIsAtRoundingLevel) {
+  auto pts = tiny_points(kSeed, 1);
+  const auto decisive = check_npg_optimization(pts, trajectory_fisher(), kSeed);
+  ASSERT_EQ(decisive.size(), 2u);
+  EXPECT_EQ(decisive[0].verdict, Verdict::Fails);
+  EXPECT_NE(decisive[1].verdict, Verdict::Inconclusive);
+  for (auto& x : pts[0].theta) x *= 60;
+  const auto res = check_npg_optimization(pts, trajectory_fisher(), kSeed);
+  ASSERT_EQ(res.size(), 2u);
+  for (const auto& r : res) {
+    EXPECT_EQ(r.verdict, Verdict::Inconclusive) << r.witness << " tol " << r.tolerance;
+    EXPECT_NE(r.witness.find("cannot tell the two quadratics apart"), std::string::npos) << r.witness;
+  }
+  EXPECT_GE(res[0].tolerance, 0.25);
+  EXPECT_EQ(summarize(res).verdict, Verdict::Inconclusive);
+}
+
 TEST(ModelChecksTest, Opti1PgStepMinimizesTheProximalProblem) {
   const auto pts = tiny_points(kSeed, 3);
   const auto ok = summarize(check_opti_1(pts, paper_pg_update(), kSeed));

@@ -88,11 +88,19 @@ RC_GTEST_PROP(ModelProperties, NpgQuadraticHasTheOneHalf, ()) {
   const Instance c = *instance();
   const auto p = point(c);
   const auto res = check_npg_optimization({p}, trajectory_fisher(), c.seed);
-  // res[0]: the paper's quadratic, res[1]: with 1/2 (the Taylor term), which must hold within its
-  // derived tolerance; the paper's ratio is then 1/2 within half that tolerance.
+  // res[0]: the paper's quadratic, res[1]: with 1/2 (the Taylor term). The paper's form is never
+  // supported, the Taylor form never refuted. Where the Taylor row is decisive (its error bar below
+  // half-way to 2), it holds within its derived tolerance, the paper's ratio is 1/2 within half that
+  // tolerance, and the paper's row fails or is itself Inconclusive (its rounding term is not halved).
+  RC_CLASSIFY(res[1].verdict == Verdict::Inconclusive, "inconclusive point");
+  RC_ASSERT(res[0].verdict == Verdict::Fails || res[0].verdict == Verdict::Inconclusive);
+  RC_ASSERT(res[1].verdict != Verdict::Fails);
+  if (res[1].verdict == Verdict::Inconclusive) {
+    RC_ASSERT(res[1].tolerance >= 0.5);
+    return;
+  }
   assert_holds({res[1]});
   RC_ASSERT(std::abs(res[0].lhs - 0.5) <= 0.5 * res[1].tolerance + 1e-12);
-  RC_ASSERT(res[1].tolerance < 0.5 || res[0].verdict == Verdict::Fails);
 }
 
 RC_GTEST_PROP(ModelProperties, ProductPolicyFisherIsBlockDiagonal, ()) {

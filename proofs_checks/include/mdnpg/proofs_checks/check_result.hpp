@@ -31,9 +31,10 @@ inline double rounding_tolerance(double operations, double scale) {
 enum class CheckKind { Identity, PathwiseInequality, ConditionalInequality, MonteCarloInequality, Arithmetic };
 /// Holds: within tolerance with room; Tight: holds with ratio >= kTightRatio (inequalities);
 /// Vacuous: holds but the bound is >= kVacuousFactor times the quantity; Fails: violated beyond tolerance;
-/// NotApplicable: a hypothesis of the statement is false for this instance; Inconclusive ([MC]
-/// only): the 95% interval of E[rhs - lhs] contains both 0 and negative values, so the samples
-/// neither confirm nor refute the statement (more runs are needed).
+/// NotApplicable: a hypothesis of the statement is false for this instance; Inconclusive: the
+/// evaluation neither confirms nor refutes the statement: for [MC], the 95% interval of
+/// E[rhs - lhs] contains both 0 and negative values (more runs are needed); for a limit estimated
+/// numerically (`npg optimization`), its error bar reaches half-way to the competing value.
 enum class Verdict { Holds, Tight, Vacuous, Fails, NotApplicable, Inconclusive };
 
 /// What kind of evidence one evaluation is (proofs_checks/README.md, "Evidence classes"). Only
