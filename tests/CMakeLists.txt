@@ -98,6 +98,9 @@ add_test(NAME package.consumer
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.py ${PROJECT_BINARY_DIR}
                  ${CMAKE_COMMAND} ${CMAKE_CXX_COMPILER} ${CMAKE_BUILD_TYPE})
 set_tests_properties(package.consumer PROPERTIES LABELS package TIMEOUT 900)
+if(MDNPG_RC_PARAMS)  # the consumer's two rc::check properties, at the pinned seed too
+  set_tests_properties(package.consumer PROPERTIES ENVIRONMENT "RC_PARAMS=${MDNPG_RC_PARAMS}")
+endif()
 
 # The tree is formatted with .clang-format (the `format` target applies it); the script's own
 # negative control (a misformatted file must be flagged) runs first.
