@@ -202,6 +202,12 @@ TEST(FactoredTest, MalformedModelsAreRefusedWithTheirField) {
   p[0].j = 2;
   expect_error(p, "0 <= i < j < n");
   p = f.pairs();
+  p[0].i = p[0].j;  // an agent paired with itself (mutation ef45b635: i <= j)
+  expect_error(p, "0 <= i < j < n");
+  p = f.pairs();
+  p[0].i = -1;
+  expect_error(p, "0 <= i < j < n");
+  p = f.pairs();
   p[0].reward_i.pop_back();
   expect_error(p, "S_i * S_j");
   p = f.pairs();

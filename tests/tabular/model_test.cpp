@@ -87,6 +87,28 @@ TEST(ModelTest, TheRowSumToleranceIsTheDerivedOne) {
       MdpBuilder(1, 1, "t").add(0, 0, 0, 1 - 4 * u, 0).initial_distribution({1}).gamma(0.5).horizon(1).build());
 }
 
+// S A = 46341^2 = 2147488281 > 2^31 - 1: refused by the size check itself, before any allocation or
+// memory estimate (the memory check would refuse it too, at 56 S A bytes = 120 GB, but with another
+// message: the test asserts the field and the constraint, so a broken overflow test is seen,
+// mutation b909423b). One below the limit in S A passes the size check and meets the memory check.
+TEST(ModelTest, StateActionCountsBeyond32BitsAreRefusedByName) {
+  try {
+    MdpBuilder b(46341, 46341, "big");
+    ADD_FAILURE() << "accepted S A = 46341^2";
+  } catch (const InvalidInput& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("num_states*num_actions"), std::string::npos) << what;
+    EXPECT_NE(what.find("fits in 32 bits"), std::string::npos) << what;
+    EXPECT_NE(what.find("2147488281"), std::string::npos) << what;
+  }
+  try {
+    MdpBuilder b(46340, 46340, "big");  // 2147395600 <= 2^31 - 1, 120 GB: the memory check refuses it
+    ADD_FAILURE() << "accepted 120 GB of rows";
+  } catch (const InvalidInput& e) {
+    EXPECT_EQ(std::string(e.what()).find("fits in 32 bits"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ModelTest, RejectsIndicesOutOfRangeAndDuplicates) {
   EXPECT_THROW(MdpBuilder(2, 1, "t").add(0, 0, 2, 1, 0).initial_distribution({1, 0}).gamma(0.5).horizon(1).build(),
                InvalidInput);
