@@ -5,7 +5,7 @@
                                 source file of tabular/, lib/ and proofs_checks/ (a flipped
                                 comparison, a dropped or swapped sign, a wrong constant, min for max,
                                 || for &&, a negated branch), chosen deterministically from the file
-  mutate.py run [--only RE] [--limit K] [--scratch DIR] [--timeout S]
+  mutate.py run [--only RE] [--ids A,B] [--skip-done] [--limit K] [--scratch DIR] [--timeout S]
                                 copy the working tree to a scratch folder, build it once, then for
                                 each mutation: apply it, rebuild, run the unit and property tests and
                                 `mdnpg check --suite quick`, restore the file; a mutation is killed
@@ -113,6 +113,19 @@ def read_equivalent():
         return {l.split("\t")[0]: l.rstrip("\n").split("\t", 1)[1] for l in fh if l.strip() and not l.startswith("id\t")}
 
 
+def done_ids():
+    """The ids with a recorded outcome in any LAST_RESULT*.md of this folder."""
+    ids = set()
+    for f in os.listdir(HERE):
+        if f.startswith("LAST_RESULT") and f.endswith(".md"):
+            with open(os.path.join(HERE, f), encoding="utf-8") as fh:
+                for line in fh:
+                    m = re.match(r"\| ([0-9a-f]{8}) \|", line)
+                    if m:
+                        ids.add(m.group(1))
+    return ids
+
+
 def sh(cmd, cwd, timeout):
     try:
         p = subprocess.run(cmd, cwd=cwd, shell=True, capture_output=True, text=True, timeout=timeout)
@@ -129,7 +142,9 @@ def verdicts(text):
 
 # The unit and property tests, then the golden manifest of the main job's quick outputs (it pins
 # every number of check.json, rate.json and the report, tolerances included).
-TESTS = ("ctest --preset release -L 'unit|property' --output-on-failure -j2 && "
+# --stop-on-failure: a killed mutant needs one failing test, not the whole list (a survivor still
+# runs everything, so its verdict is unchanged).
+TESTS = ("ctest --preset release -L 'unit|property' --output-on-failure --stop-on-failure -j2 && "
          "ctest --preset release -R '^cli[.]test_golden_outputs$' --output-on-failure")
 CHECK = "build/bin/mdnpg check --suite quick"
 
@@ -174,6 +189,12 @@ def run(args):
     rows = read_list()
     if args.only:
         rows = [r for r in rows if re.search(args.only, r["file"])]
+    if args.ids:
+        wanted = set(args.ids.split(","))
+        rows = [r for r in rows if r["id"] in wanted]
+    if args.skip_done:
+        done = done_ids()
+        rows = [r for r in rows if r["id"] not in done]
     rows = rows[: args.limit] if args.limit else rows
     equivalent = read_equivalent()
     results = []
@@ -215,13 +236,14 @@ def run(args):
             with open(path, "w", encoding="utf-8") as fh:
                 fh.write(original)
         results.append((r, status, why))
+        write_result(results, args, quiet=True)  # a run cut short keeps what it has
         print(f"[{k + 1}/{len(rows)}] {r['id']} {r['file']}:{r['line']} {r['rule']}: {status} "
               f"({time.time() - t0:.0f} s) {why}", flush=True)
     sh("cmake --build --preset release", src, args.timeout)  # leave the scratch build unmutated
     write_result(results, args)
 
 
-def write_result(results, args):
+def write_result(results, args, quiet=False):
     counts = {}
     for _, s, _ in results:
         counts[s] = counts.get(s, 0) + 1
@@ -229,12 +251,14 @@ def write_result(results, args):
     with open(args.result, "w", encoding="utf-8") as fh:
         fh.write(f"# Last mutation run ({stamp})\n\n")
         fh.write(f"Command: `python3 tests/mutation/mutate.py run" + (f" --only '{args.only}'" if args.only else "") +
+                 (f" --ids {args.ids}" if args.ids else "") + (" --skip-done" if args.skip_done else "") +
                  (f" --limit {args.limit}" if args.limit else "") + "`\n\n")
         fh.write("Counts: " + ", ".join(f"{v} {k}" for k, v in sorted(counts.items())) + f" of {len(results)}.\n\n")
         fh.write("| id | file:line | rule | status | evidence |\n| --- | --- | --- | --- | --- |\n")
         for r, s, why in results:
             fh.write(f"| {r['id']} | {r['file']}:{r['line']} | {r['rule']} | {s} | {why.replace('|', '/')} |\n")
-    print("wrote", args.result, counts)
+    if not quiet:
+        print("wrote", args.result, counts)
 
 
 def main():
@@ -244,6 +268,8 @@ def main():
     r = sub.add_parser("run")
     r.add_argument("--only", default="")
     r.add_argument("--limit", type=int, default=0)
+    r.add_argument("--ids", default="", help="comma-separated mutation ids to run")
+    r.add_argument("--skip-done", action="store_true", help="skip ids already in a LAST_RESULT*.md table")
     r.add_argument("--scratch", default="/tmp/mdnpg-mutants")
     r.add_argument("--timeout", type=int, default=1800)
     r.add_argument("--result", default=os.path.join(HERE, "LAST_RESULT.md"), help="where to write the result table")
