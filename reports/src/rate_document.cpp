@@ -175,6 +175,47 @@ RateFisherRecord fisher_from_json(const Reader& r, const json& j, const std::str
   return f;
 }
 
+RateVarianceRecord variance_from_json(const Reader& r, const json& j, const std::string& p) {
+  if (!j.is_object()) r.fail(p, j, "an object");
+  RateVarianceRecord v;
+  v.lambda = r.number_at(j, p, "lambda");
+  v.c_eta = r.number_at(j, p, "c_eta");
+  v.c_beta = r.number_at(j, p, "c_beta");
+  v.agents = r.integer(j, p, "agents");
+  v.iterations = r.integers(j, p, "iterations");
+  v.summary = r.str(j, p, "summary");
+  v.separate = r.flag(j, p, "separate");
+  const auto& d = r.object(j, p, "difference");
+  v.difference = r.number_at(d, p + "/difference", "slope");
+  v.difference_ci_low = r.number_at(d, p + "/difference", "ci_low");
+  v.difference_ci_high = r.number_at(d, p + "/difference", "ci_high");
+  v.difference_per_seed = r.numbers(d, p + "/difference", "per_seed_slopes");
+  const auto& fs = r.array(j, p, "fits");
+  for (std::size_t k = 0; k < fs.size(); ++k) {
+    const std::string q = p + "/fits/" + std::to_string(k);
+    if (!fs[k].is_object()) r.fail(q, fs[k], "an object");
+    RateVarianceFitRecord x;
+    x.name = r.str(fs[k], q, "name");
+    x.expected_exponent = r.number_at(fs[k], q, "expected_exponent");
+    x.slope = r.number_at(fs[k], q, "slope");
+    x.ci_low = r.number_at(fs[k], q, "ci_low");
+    x.ci_high = r.number_at(fs[k], q, "ci_high");
+    x.per_seed_slopes = r.numbers(fs[k], q, "per_seed_slopes");
+    x.top_slope = r.number_at(fs[k], q, "top_decade_slope");
+    x.top_ci_low = r.number_at(fs[k], q, "top_decade_ci_low");
+    x.top_ci_high = r.number_at(fs[k], q, "top_decade_ci_high");
+    x.verdict = r.str(fs[k], q, "verdict");
+    x.seeds_needed = r.integer(fs[k], q, "seeds_needed");
+    x.measured = detail::read_matrix(r, r.at(fs[k], q, "measured"), q + "/measured", false);
+    for (std::size_t s = 0; s < x.measured.size(); ++s)
+      if (x.measured[s].size() != v.iterations.size())
+        r.fail(q + "/measured/" + std::to_string(s), fs[k].at("measured")[s],
+               "one value per T of /iterations (" + std::to_string(v.iterations.size()) + ")");
+    v.fits.push_back(std::move(x));
+  }
+  return v;
+}
+
 RateControlsRecord controls_from_json(const Reader& r, const json& j, const std::string& p) {
   if (!j.is_object()) r.fail(p, j, "an object");
   RateControlsRecord c;
@@ -289,6 +330,39 @@ json to_json(const RateDocument& d) {
       c["power"].push_back({{"fit", x.fit}, {"per_seed_sd", number(x.per_seed_sd)}, {"seeds_needed", x.seeds_needed}});
     j["controls"] = std::move(c);
   }
+  if (d.variance) {
+    const auto& v = *d.variance;
+    json x = {{"lambda", number(v.lambda)},
+              {"c_eta", number(v.c_eta)},
+              {"c_beta", number(v.c_beta)},
+              {"agents", v.agents},
+              {"iterations", v.iterations},
+              {"summary", v.summary},
+              {"separate", v.separate},
+              {"difference",
+               {{"slope", number(v.difference)},
+                {"ci_low", number(v.difference_ci_low)},
+                {"ci_high", number(v.difference_ci_high)},
+                {"per_seed_slopes", numbers(v.difference_per_seed)}}},
+              {"fits", json::array()}};
+    for (const auto& f : v.fits) {
+      json m = json::array();
+      for (const auto& row : f.measured) m.push_back(numbers(row));
+      x["fits"].push_back({{"name", f.name},
+                           {"expected_exponent", number(f.expected_exponent)},
+                           {"slope", number(f.slope)},
+                           {"ci_low", number(f.ci_low)},
+                           {"ci_high", number(f.ci_high)},
+                           {"per_seed_slopes", numbers(f.per_seed_slopes)},
+                           {"top_decade_slope", number(f.top_slope)},
+                           {"top_decade_ci_low", number(f.top_ci_low)},
+                           {"top_decade_ci_high", number(f.top_ci_high)},
+                           {"verdict", f.verdict},
+                           {"seeds_needed", f.seeds_needed},
+                           {"measured", std::move(m)}});
+    }
+    j["variance_dominated"] = std::move(x);
+  }
   return j;
 }
 
@@ -313,6 +387,8 @@ RateDocument rate_document_from_json(const json& j, const std::string& file) {
   d.fisher_final = fisher_from_json(r, r.at(j, "", "fisher_final"), "/fisher_final");
   if (j.contains("theorem")) d.theorem = theorem_summary_from_json(r, j.at("theorem"), "/theorem");
   if (j.contains("controls")) d.controls = controls_from_json(r, j.at("controls"), "/controls");
+  if (j.contains("variance_dominated"))
+    d.variance = variance_from_json(r, j.at("variance_dominated"), "/variance_dominated");
   return d;
 }
 

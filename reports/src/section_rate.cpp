@@ -300,6 +300,80 @@ void controls_blocks(const RateControlsRecord& c, const RateSection& section, st
   for (const auto& x : c.power) pw.table.rows.push_back({x.fit, fmt(x.per_seed_sd), std::to_string(x.seeds_needed)});
   blocks.push_back(pw);
 }
+/// The variance-dominated instance (verify/rate_controls.hpp): the measured quantity of each
+/// algorithm against T (geometric mean over seeds), the references T^(-1/3) and T^(-2/3), a
+/// table of the fits and the paired difference.
+void variance_blocks(const RateVarianceRecord& v, const RateSection& section, std::vector<Block>& blocks) {
+  blocks.push_back(paragraph(
+      "Variance-dominated instance: " + std::to_string(v.agents) +
+      " agents on a ring, all on the controls' Garnet, every estimator the REINFORCE estimator of the "
+      "entropy-regularized objective J = V + " +
+      fmt(v.lambda) +
+      " G (its maximizer is a stochastic policy, so the estimator's variance persists there), started at that "
+      "maximizer; one schedule for all: eta = " +
+      fmt(v.c_eta) + " n^(2/3) T^(-1/3), beta = min(1, " + fmt(v.c_beta) +
+      " n^(1/3) T^(-2/3)) for MDNPG and beta = 1 for MDNPG without variance reduction. Measured: the mean over t "
+      "and agents of ||grad J(theta_i^t)||^2, the quantity the Theorem bounds for the objective ascended. Theory: "
+      "T^(-2/3) with variance reduction, T^(-1/3) (the SGD floor eta sigma^2) without. Result: " +
+      v.summary + "."));
+  Figure fig;
+  fig.name = file_stem(section.prefix + "rate_variance_dominated");
+  fig.title = "Variance-dominated instance: mean ||grad J(theta_i^t)||^2 vs T";
+  fig.x_label = "T";
+  fig.y_label = "mean_t,i ||grad J(theta_i^t)||^2";
+  fig.log_x = fig.log_y = true;
+  int colour = 0;
+  double y_first = 0;
+  for (const auto& f : v.fits) {
+    ++colour;
+    Series pts;
+    pts.name = f.name;
+    pts.color = colour;
+    for (std::size_t t = 0; t < v.iterations.size(); ++t) {
+      double lg = 0;
+      int cnt = 0;
+      for (const auto& row : f.measured)
+        if (t < row.size() && std::isfinite(row[t]) && row[t] > 0) {
+          lg += std::log(row[t]);
+          ++cnt;
+        }
+      if (cnt == 0) continue;
+      pts.x.push_back(v.iterations[t]);
+      pts.y.push_back(std::exp(lg / cnt));
+    }
+    if (pts.x.empty()) continue;
+    if (y_first == 0) y_first = pts.y.front();
+    fig.series.push_back(std::move(pts));
+  }
+  if (!fig.series.empty() && v.iterations.size() >= 2) {
+    const double x0 = v.iterations.front(), x1 = v.iterations.back();
+    fig.series.push_back(reference_line("T^(-1/3)", x0, y_first, x1, -1.0 / 3.0));
+    Series r2 = reference_line("T^(-2/3)", x0, y_first, x1, -2.0 / 3.0);
+    r2.color = 7;
+    fig.series.push_back(std::move(r2));
+    blocks.push_back(figure_block(std::move(fig),
+                                  "Variance-dominated instance: the measured quantity against T "
+                                  "(log-log), geometric mean over seeds; dashed: T^(-1/3) and "
+                                  "T^(-2/3) from the first point."));
+  }
+  Block tb;
+  tb.kind = Block::Kind::Table;
+  tb.table.id = section.prefix + "rate_variance_dominated";
+  tb.table.title =
+      "Variance-dominated instance: slope in T over the grid and over its top decade (95% Student-t CIs over "
+      "seeds), theory, and the seeds each spread needs to separate -1/3 from -2/3";
+  tb.table.columns = {"algorithm",        "theory",     "slope",   "95% CI",
+                      "top-decade slope", "its 95% CI", "verdict", "seeds needed"};
+  for (const auto& f : v.fits)
+    tb.table.rows.push_back({f.name, fmt(f.expected_exponent), fmt(f.slope),
+                             "[" + fmt(f.ci_low) + ", " + fmt(f.ci_high) + "]", fmt(f.top_slope),
+                             "[" + fmt(f.top_ci_low) + ", " + fmt(f.top_ci_high) + "]", f.verdict,
+                             std::to_string(f.seeds_needed)});
+  tb.table.rows.push_back({"difference (without VR) - (mdnpg), paired by seed", "1/3", fmt(v.difference),
+                           "[" + fmt(v.difference_ci_low) + ", " + fmt(v.difference_ci_high) + "]", "", "",
+                           v.separate ? "the slopes separate" : "the slopes do not separate", ""});
+  blocks.push_back(tb);
+}
 }  // namespace
 
 void rate_blocks(const RateDocument& doc, const RateSection& section, std::vector<Block>& blocks) {
@@ -348,6 +422,7 @@ void rate_blocks(const RateDocument& doc, const RateSection& section, std::vecto
       fisher_block(doc.fisher_final, section.prefix + "rate_fisher_final", "its final iterate theta^{T+1}", true));
   blocks.push_back(fits_table(d, section));
   if (doc.controls) controls_blocks(*doc.controls, section, blocks);
+  if (doc.variance) variance_blocks(*doc.variance, section, blocks);
 }
 
 }  // namespace mdnpg::reports::detail

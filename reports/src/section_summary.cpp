@@ -98,6 +98,8 @@ std::vector<Block> overview_blocks(const RateDocument* rate, const RateDocument*
     if (!same.empty()) out.push_back(paragraph(same));
   }
   if (rate != nullptr && rate->controls) out.push_back(paragraph("Rate controls: " + rate->controls->summary + "."));
+  if (rate != nullptr && rate->variance)
+    out.push_back(paragraph("Variance-dominated instance: " + rate->variance->summary + "."));
   if (n_slopes_mix_objective)
     out.push_back(
         paragraph("Slopes in n (tables below) are measured on multi-task models whose averaged objective V = (1/n) "

@@ -265,3 +265,73 @@ TEST(MdnpgBaselinesTest, OutputRuleDrawsUniformlyOverAgentsAndIterations) {
 
 }  // namespace
 }  // namespace mdnpg::core
+
+namespace mdnpg::core {
+namespace {
+
+/// The entropy-regularized MDNPG (MdnpgOptions::entropy_weight): replayed from the recorded
+/// trajectories and importance weights with entropy_regularized_gradient (g + lambda g_G in one
+/// call, where the loop adds lambda g_G to the estimate of V by linearity), v^0 the mean of the
+/// batch and v^{t+1} the momentum estimator of g_lambda. Tolerance: each entry is a sum of O(H)
+/// products of terms of size |g_lambda| <= H sqrt2 (H + lambda H log A) ~ 60 here, recombined in a
+/// different order: 64 H u 60 ~ 4e-13 per step, accumulated over 12 steps of (1-beta)-weighted
+/// recursion (<= 12 x): 1e-10 is 20 times that.
+TEST(MdnpgTest, EntropyRegularizedEstimatorIsTheMomentumEstimatorOfGLambda) {
+  const auto m = tiny_multitask(3);
+  const InProcessCommunicator comm(ring_W(3));
+  MdnpgOptions o;
+  o.iterations = 12;
+  o.step_size = 0.2;
+  o.momentum = 0.3;
+  o.batch_size = 2;
+  o.seed = 11;
+  o.entropy_weight = 0.7;
+  RunControl ctl;
+  std::vector<IterationState> states;
+  ctl.on_iteration = [&](const IterationRecord&, const IterationState& st) { states.push_back(st); };
+  const auto res = run_mdnpg(m, comm, initial_parameters(m), o, ctl);
+  ASSERT_EQ(states.size(), 13u);
+  const double gamma = m.mdps[0].gamma(), lam = o.entropy_weight, beta = o.momentum;
+  const auto pol = [&](const Eigen::MatrixXd& Th, int i) {
+    const Eigen::VectorXd c = Th.col(i);
+    return tabular::SoftmaxPolicy<double>(m.parametrization, std::vector<double>(c.data(), c.data() + c.size()));
+  };
+  const auto vec = [](const std::vector<double>& x) { return Eigen::Map<const Eigen::VectorXd>(x.data(), x.size()); };
+  double worst = 0, plain_gap = 0;
+  for (int i = 0; i < 3; ++i) {
+    Eigen::VectorXd v0 = Eigen::VectorXd::Zero(states[0].v.rows());
+    for (const auto& tau : states[0].initial_batch[static_cast<std::size_t>(i)])
+      v0 += vec(entropy_regularized_gradient(tau, pol(states[0].theta, i), gamma, o.baseline, lam)) / o.batch_size;
+    worst = std::max(worst, (v0 - states[0].v.col(i)).cwiseAbs().maxCoeff());
+    for (std::size_t t = 0; t + 1 < states.size(); ++t) {
+      const auto& tau = states[t + 1].trajectories[static_cast<std::size_t>(i)];
+      const auto p_new = pol(states[t + 1].theta, i), p_old = pol(states[t].theta, i);
+      const double w = states[t + 1].omega[static_cast<std::size_t>(i)];
+      const Eigen::VectorXd g_new = vec(entropy_regularized_gradient(tau, p_new, gamma, o.baseline, lam));
+      const Eigen::VectorXd g_old = vec(entropy_regularized_gradient(tau, p_old, gamma, o.baseline, lam));
+      const Eigen::VectorXd v = beta * g_new + (1 - beta) * (states[t].v.col(i) + g_new - w * g_old);
+      worst = std::max(worst, (v - states[t + 1].v.col(i)).cwiseAbs().maxCoeff());
+      // The control: the estimator of V alone (lambda = 0 in the replay) is not what the loop ran.
+      const Eigen::VectorXd g0n = vec(entropy_regularized_gradient(tau, p_new, gamma, o.baseline, 0.0));
+      const Eigen::VectorXd g0o = vec(entropy_regularized_gradient(tau, p_old, gamma, o.baseline, 0.0));
+      const Eigen::VectorXd v0t = beta * g0n + (1 - beta) * (states[t].v.col(i) + g0n - w * g0o);
+      plain_gap = std::max(plain_gap, (v0t - states[t + 1].v.col(i)).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_LT(worst, 1e-10);
+  EXPECT_GT(plain_gap, 1e-3);
+  EXPECT_EQ(res.completed_iterations, 13);
+  // Refusals: a negative weight, an exact gradient source, the exact detail.
+  o.entropy_weight = -0.1;
+  EXPECT_THROW(run_mdnpg(m, comm, initial_parameters(m), o), InvalidInput);
+  o.entropy_weight = 0.5;
+  o.gradient = GradientSource::Exact;
+  EXPECT_THROW(run_mdnpg(m, comm, initial_parameters(m), o), InvalidInput);
+  o.gradient = GradientSource::Reinforce;
+  RunControl detail;
+  detail.exact_detail = true;
+  EXPECT_THROW(run_mdnpg(m, comm, initial_parameters(m), o, detail), InvalidInput);
+}
+
+}  // namespace
+}  // namespace mdnpg::core

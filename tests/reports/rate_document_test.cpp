@@ -92,6 +92,11 @@ TEST(RateDocument, RoundTripOfTinySweeps) {
     const json x = tiny_study(schedule, verify::to_string(schedule));
     const RateDocument d = rate_document_from_json(x, "rate.json");
     EXPECT_EQ(d.theorem.has_value(), schedule == verify::RateScheduleKind::Theorem);
+    // The variance-dominated instance rides with the practical multi-task study only.
+    EXPECT_EQ(d.variance.has_value(), schedule == verify::RateScheduleKind::Practical);
+    if (d.variance) {
+      EXPECT_EQ(d.variance->fits.size(), 3u);
+    }
     EXPECT_EQ(d.cells.front().theorem.has_value(), schedule == verify::RateScheduleKind::Theorem);
     EXPECT_EQ(to_json(d), x);
     EXPECT_EQ(to_json(d).dump(1), x.dump(1));
@@ -158,6 +163,29 @@ TEST(RateDocument, MalformedDocumentsAreRejectedNamingTheField) {
       good, [](json& j) { j["theorem"]["summary"] = 3; }, "/theorem/summary", "string");
   expect_rejected(
       good, [](json& j) { j["cells"] = json::object(); }, "/cells", "array");
+}
+
+TEST(RateDocument, MalformedVarianceDominatedRecordsAreRejectedNamingTheField) {
+  const json good = tiny_study(verify::RateScheduleKind::Practical, "malformed-variance");
+  ASSERT_TRUE(good.contains("variance_dominated"));
+  EXPECT_NO_THROW((void)rate_document_from_json(good, "some/rate.json"));  // the control
+  expect_rejected(
+      good, [](json& j) { j["variance_dominated"]["fits"][1]["measured"][1].erase(0); },
+      "/variance_dominated/fits/1/measured/1", "rows of equal");
+  expect_rejected(
+      good,
+      [](json& j) {
+        for (auto& row : j["variance_dominated"]["fits"][0]["measured"]) row.push_back(1.0);
+      },
+      "/variance_dominated/fits/0/measured/0", "one value per T");
+  expect_rejected(
+      good, [](json& j) { j["variance_dominated"].erase("difference"); }, "/variance_dominated/difference", "present");
+  expect_rejected(
+      good, [](json& j) { j["variance_dominated"]["separate"] = "yes"; }, "/variance_dominated/separate",
+      "true or false");
+  expect_rejected(
+      good, [](json& j) { j["variance_dominated"]["fits"][2]["top_decade_slope"] = "steep"; },
+      "/variance_dominated/fits/2/top_decade_slope", "number");
 }
 
 TEST(RateDocument, TheReportDrawsTheClaimedExponentOfTheDocument) {

@@ -89,11 +89,13 @@ TEST(Report, FromATinySweep) {
   EXPECT_EQ(data.inputs.size(), 4u);
   const auto res = write_report(data, out.string());
   EXPECT_TRUE(res.warnings.empty()) << res.warnings.front();
-  // rate_ring, speedup_ring, the two Fisher heat maps of rate.json, the learning curves and the heat map.
-  EXPECT_EQ(res.figures, 6);
-  EXPECT_EQ(res.rendered, 6);
+  // rate_ring, speedup_ring, the two Fisher heat maps of rate.json, its variance-dominated
+  // instance, the learning curves and the heat map.
+  EXPECT_EQ(res.figures, 7);
+  EXPECT_EQ(res.rendered, 7);
   for (const auto& f : res.files) EXPECT_TRUE(fs::exists(out / f)) << f;
-  for (const char* stem : {"rate_ring", "speedup_ring", "rate_fisher", "rate_fisher_final", "exp_fisher"})
+  for (const char* stem :
+       {"rate_ring", "speedup_ring", "rate_fisher", "rate_fisher_final", "rate_variance_dominated", "exp_fisher"})
     for (const char* ext : {".svg", ".png", ".pdf", ".dat", ".gp"})
       EXPECT_TRUE(fs::exists(out / "figures" / (std::string(stem) + ext))) << stem << ext;
   // Every file the Markdown references exists.
@@ -105,7 +107,7 @@ TEST(Report, FromATinySweep) {
     const std::string target = md.substr(at + 2, end - (at + 2));
     EXPECT_TRUE(fs::exists(out / target)) << target;
   }
-  EXPECT_EQ(links, 6);
+  EXPECT_EQ(links, 7);
   for (const auto& e : fs::directory_iterator(out / "figures")) {
     const auto bytes = slurp(e.path());
     const auto ext = e.path().extension().string();
@@ -127,7 +129,7 @@ TEST(Report, FromATinySweep) {
   for (std::size_t p = html.find("src=\"data:image/svg+xml;base64,"); p != std::string::npos;
        p = html.find("src=\"data:image/svg+xml;base64,", p + 1))
     ++imgs;
-  EXPECT_EQ(imgs, 6u);  // one per figure (the two Fisher heat maps of rate.json included)
+  EXPECT_EQ(imgs, 7u);  // one per figure (the two Fisher heat maps of rate.json included)
   // Hostile strings are escaped: no script element, the text is there as entities.
   EXPECT_EQ(html.find("<script"), std::string::npos);
   EXPECT_NE(html.find("&lt;/script&gt;&lt;script&gt;alert(1)&lt;/script&gt;&quot;; system(&quot;rm&quot;)"),

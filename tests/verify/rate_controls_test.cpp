@@ -3,6 +3,7 @@
 
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>
+#include <iostream>
 
 #include "mdnpg/verify/rate_controls.hpp"
 
@@ -91,6 +92,60 @@ TEST(RateControls, OnlyMdnpgsFitsGetAVerdictWord) {
   }
   EXPECT_GT(mdnpg, 0);
   EXPECT_GT(baselines, 0);
+}
+
+}  // namespace
+}  // namespace mdnpg::verify
+
+namespace mdnpg::verify {
+namespace {
+
+// The variance-dominated instance on the default study's grid and seeds (rate_controls.hpp): the
+// finding is that the slopes of MDNPG with and without variance reduction separate (the paired
+// difference's 95% CI lies above 0); the measured slopes and the top-decade ones are reported, not
+// asserted against the theory's -2/3 and -1/3 (the small T are pre-asymptotic, see the header).
+TEST(RateVariance, WithAndWithoutVarianceReductionTheSlopesSeparate) {
+  auto o = default_rate_study();
+  o.threads = 2;
+  const auto r = run_variance_study(o);
+  std::cout << r.summary << "\n";
+  for (const auto& f : r.fits)
+    std::cout << "  " << f.name << ": " << f.estimate.slope << ", top decade " << f.top_decade.slope << " ["
+              << f.top_decade.ci_low << ", " << f.top_decade.ci_high << "], seeds needed " << f.seeds_needed << "\n";
+  ASSERT_EQ(r.fits.size(), 3u);
+  for (const auto& f : r.fits) {
+    ASSERT_EQ(f.measured.size(), static_cast<std::size_t>(o.seeds)) << f.name;
+    for (const auto& row : f.measured)
+      for (double m : row) EXPECT_TRUE(std::isfinite(m) && m > 0) << f.name;
+    EXPECT_EQ(f.top_decade.seeds, o.seeds) << f.name;  // T = 1000, 3162, 10000
+    EXPECT_GE(f.seeds_needed, 2) << f.name;
+  }
+  EXPECT_EQ(r.fits[0].verdict, slope_verdict(r.fits[0].estimate));  // MDNPG's claim: a verdict word
+  EXPECT_EQ(r.fits[1].verdict, kNoVerdict);
+  EXPECT_EQ(r.fits[2].verdict, kNoVerdict);
+  EXPECT_TRUE(r.separate) << r.summary;
+  EXPECT_GT(r.difference.ci_low, 0) << r.summary;
+  EXPECT_LT(r.fits[0].estimate.slope, r.fits[1].estimate.slope) << r.summary;
+  EXPECT_NE(r.summary.find("the slopes separate"), std::string::npos) << r.summary;
+}
+
+// The negative control: with c_beta so large that beta = 1 at every T, "mdnpg" is the run without
+// variance reduction (same configuration, same seeds): the difference is exactly 0 and the slopes
+// cannot separate. Reproducibility: the same study twice, on 1 and on 2 threads, bit for bit.
+TEST(RateVariance, WithoutVarianceReductionOnBothSidesNothingSeparatesAndRunsAreReproducible) {
+  auto o = quick_rate_study();
+  VarianceStudyOptions v;
+  v.constants.c_beta = 1e9;
+  o.threads = 1;
+  const auto a = run_variance_study(o, v);
+  for (double d : a.difference.per_seed_slopes) EXPECT_EQ(d, 0.0);
+  EXPECT_FALSE(a.separate) << a.summary;
+  EXPECT_EQ(a.fits[0].measured, a.fits[1].measured);
+  o.threads = 2;
+  const auto b = run_variance_study(o, v);
+  EXPECT_EQ(a.fits[2].measured, b.fits[2].measured);
+  EXPECT_EQ(a.fits[0].measured, b.fits[0].measured);
+  EXPECT_EQ(a.summary, b.summary);
 }
 
 }  // namespace

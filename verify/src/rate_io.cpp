@@ -171,6 +171,27 @@ reports::RateDocument rate_document(const RateStudyOptions& o, const RateStudyRe
     }
     d.controls = std::move(c);
   }
+  if (!r.variance.fits.empty()) {
+    const auto& v = r.variance;
+    reports::RateVarianceRecord x;
+    x.lambda = v.options.lambda;
+    x.c_eta = v.options.constants.c_eta;
+    x.c_beta = v.options.constants.c_beta;
+    x.agents = v.options.agents;
+    x.iterations = o.iterations;
+    for (const auto& f : v.fits)
+      x.fits.push_back({f.name, f.expected_exponent, f.estimate.slope, f.estimate.ci_low, f.estimate.ci_high,
+                        f.estimate.per_seed_slopes, f.top_decade.seeds > 0 ? f.top_decade.slope : NAN,
+                        f.top_decade.seeds > 0 ? f.top_decade.ci_low : NAN,
+                        f.top_decade.seeds > 0 ? f.top_decade.ci_high : NAN, f.verdict, f.seeds_needed, f.measured});
+    x.difference = v.difference.slope;
+    x.difference_ci_low = v.difference.ci_low;
+    x.difference_ci_high = v.difference.ci_high;
+    x.difference_per_seed = v.difference.per_seed_slopes;
+    x.separate = v.separate;
+    x.summary = v.summary;
+    d.variance = std::move(x);
+  }
   return d;
 }
 

@@ -148,6 +148,7 @@ RateStudyResult run_rate_study(const RateStudyOptions& o, const std::string& out
     out.fits = fit_rates(o, out.cells);
     out.fisher = fisher_at_end(o, fisher_cell(cells));
     out.controls = run_rate_controls(o);
+    if (carries_variance_study(o)) out.variance = run_variance_study(o);
     return out;
   }
   std::vector<CellResult> results(cells.size());
@@ -181,6 +182,7 @@ RateStudyResult run_rate_study(const RateStudyOptions& o, const std::string& out
   out.fits = fit_rates(o, out.cells);
   out.fisher = fisher_at_end(o, fisher_cell(cells));
   out.controls = run_rate_controls(o);
+  if (carries_variance_study(o)) out.variance = run_variance_study(o);
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <thread>
 
+#include "mdnpg/core/baselines.hpp"
 #include "mdnpg/core/conditional_moments.hpp"
 #include "mdnpg/core/methods.hpp"
 #include "mdnpg/core/run_status.hpp"
@@ -10,6 +11,7 @@
 #include "agent_loop.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "mdnpg/tabular/exact.hpp"
+#include "mdnpg/tabular/text.hpp"
 
 namespace mdnpg::core {
 namespace {
@@ -81,7 +83,8 @@ class Runner {
     for (int b = 0; b < o_.batch_size; ++b) {
       auto tau = draw(i, tab);
       auto on = evaluate_on(tau, p, tab);
-      const auto g = reinforce_gradient(tau, p, on, m_.gamma(), o_.baseline);
+      auto g = reinforce_gradient(tau, p, on, m_.gamma(), o_.baseline);
+      add_entropy_term(g, tau, p, 1.0);
       if (b == 0) {
         last_tau_[static_cast<std::size_t>(i)] = tau;
         last_on_[static_cast<std::size_t>(i)] = std::move(on);
@@ -113,8 +116,20 @@ class Runner {
     tau = draw(i, table);
     auto& on = last_on_[static_cast<std::size_t>(i)];
     on = evaluate_on(tau, p_new, table);
-    return momentum_estimate(tau, v_prev, p_old, evaluate_on(tau, p_old, old_table), p_new, on, m_.gamma(), o_.baseline,
-                             o_.momentum, o_.importance, &omega);
+    auto v = momentum_estimate(tau, v_prev, p_old, evaluate_on(tau, p_old, old_table), p_new, on, m_.gamma(),
+                               o_.baseline, o_.momentum, o_.importance, &omega);
+    // The estimator is linear in g: with g_lambda = g + lambda g_G, v^{t+1} = (the estimate of V above)
+    // + lambda (g_G(tau|theta^{t+1}) - (1-beta) omega g_G(tau|theta^t)), omega as used (after clipping).
+    add_entropy_term(v, tau, p_new, 1.0);
+    add_entropy_term(v, tau, p_old, -(1.0 - o_.momentum) * omega);
+    return v;
+  }
+
+  /// g += c lambda g_G(tau | p) (baselines.hpp entropy_bonus_gradient); nothing when lambda = 0.
+  void add_entropy_term(std::vector<double>& g, const Trajectory& tau, const SoftmaxPolicy<double>& p, double c) const {
+    if (o_.entropy_weight == 0.0) return;
+    const auto ge = entropy_bonus_gradient(tau, p, m_.gamma());
+    for (std::size_t k = 0; k < g.size(); ++k) g[k] += c * o_.entropy_weight * ge[k];
   }
 
   /// V(x) and grad V(x) of the global objective (eq. `eq: marl1`, agent_models.hpp).
@@ -338,6 +353,10 @@ void validate(const MdnpgOptions& o, int num_agents) {
   check_option("momentum", o.momentum, src);
   check_option("noise-sigma", o.noise_sigma, src);
   check_option("clip", o.importance.clip, src);
+  check_option("entropy-weight", o.entropy_weight, src);
+  if (o.entropy_weight != 0.0 && o.gradient != GradientSource::Reinforce)
+    throw InvalidInput(src, "entropy-weight (lambda)", "", format_value(o.entropy_weight),
+                       "0 unless the gradient source is the REINFORCE estimator (the exact sources ascend V)");
   if (num_agents < 1) throw InvalidInput(src, "num_agents", "", std::to_string(num_agents), ">= 1");
   validate(o.preconditioner);
 }
@@ -352,10 +371,18 @@ RunResult detail::run_mdnpg(const AgentModels& models, const Communicator& comm,
                             const MdnpgOptions& options, const RunControl& control) {
   if (comm.num_agents() < 1) throw InvalidInput("mdnpg", "num_agents", "", std::to_string(comm.num_agents()), ">= 1");
   validate_run_inputs("mdnpg", models, theta0, comm.num_agents(), /*factored_ok=*/true);
+  if (options.entropy_weight != 0.0 && models.factored)
+    throw InvalidInput("mdnpg", "entropy-weight (lambda)", "", format_value(options.entropy_weight),
+                       "0 on a factored model (" + models.factored->name() +
+                           "): the entropy estimator reads joint-space trajectories");
   if (control.exact_detail && models.factored)
     throw InvalidInput("mdnpg", "exact detail (--trace-level exact)", "", models.factored->name() + " (factored)",
                        "an enumerated model per agent: the moment dynamic programs of the exact detail run on "
                        "TabularMdp models (tabular/exact.hpp)");
+  if (control.exact_detail && options.entropy_weight != 0.0)
+    throw InvalidInput("mdnpg", "exact detail (--trace-level exact)", "",
+                       "entropy weight " + format_value(options.entropy_weight),
+                       "entropy weight 0: the moment dynamic programs of the exact detail are those of V's estimator");
   if (control.exact_detail && comm.ranks() > 1)
     throw InvalidInput("mdnpg", "exact detail (--trace-level exact)", "", std::to_string(comm.ranks()) + " processes",
                        "one process: the exact detail reads every agent's own analysis and trajectories");

@@ -56,6 +56,16 @@ struct MdnpgOptions {
   /// tau_i^t the estimator used) instead of the exact F_i(theta_i^t).
   bool sampled_fisher = false;
   int threads = 1;  ///< agents are processed in parallel; results are bit-identical for any count
+  /// lambda of the entropy-regularized objective J_lambda = V + lambda G (baselines.hpp, section 1):
+  /// 0 (the default) is Algorithm 1 on V. With lambda > 0 every per-trajectory estimator of the loop
+  /// is g_lambda(tau|theta) = g(tau|theta) + lambda g_G(tau|theta) (entropy_regularized_gradient,
+  /// unbiased for grad J_lambda), the importance-weighted one included:
+  ///   v^{t+1} = beta g_lambda(tau|theta^{t+1}) + (1-beta)(v^t + g_lambda(tau|theta^{t+1}) - omega
+  ///   g_lambda(tau|theta^t)).
+  /// So MDNPG ascends J_lambda, whose maximizer is a stochastic policy: the estimator's variance
+  /// persists where the iterates go (the variance-dominated rate study, verify/rate_controls.hpp).
+  /// Needs the Reinforce source and a joint-space model. The records stay those of V.
+  double entropy_weight = 0.0;
 };
 
 /// Throws InvalidInput naming the option: the common options (eta, T, B, b, threads) by

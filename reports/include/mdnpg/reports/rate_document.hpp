@@ -123,6 +123,29 @@ struct RateControlsRecord {
   std::string summary;
 };
 
+/// One algorithm of the variance-dominated instance (verify/rate_controls.hpp).
+struct RateVarianceFitRecord {
+  std::string name;
+  double expected_exponent = 0, slope = 0, ci_low = 0, ci_high = 0;
+  std::vector<double> per_seed_slopes;
+  double top_slope = 0, top_ci_low = 0, top_ci_high = 0;  ///< the fit on the grid's top decade (NaN: none)
+  std::string verdict;
+  int seeds_needed = 0;
+  std::vector<std::vector<double>> measured;  ///< [seed][T index]
+};
+/// The variance-dominated instance: MDNPG with and without variance reduction and decentralized PG
+/// on one entropy-regularized objective, with their slopes' paired difference.
+struct RateVarianceRecord {
+  double lambda = 0, c_eta = 0, c_beta = 0;
+  int agents = 0;
+  std::vector<int> iterations;
+  std::vector<RateVarianceFitRecord> fits;
+  double difference = 0, difference_ci_low = 0, difference_ci_high = 0;  ///< slope(no VR) - slope(mdnpg)
+  std::vector<double> difference_per_seed;
+  bool separate = false;  ///< the difference's CI lies above 0
+  std::string summary;
+};
+
 /// rate.json.
 struct RateDocument {
   double claimed_exponent = 0;  ///< -2/3, the Remark after Corollary `corollary`
@@ -133,6 +156,7 @@ struct RateDocument {
   RateFisherRecord fisher_final;                    ///< F_0 at agent 0's final iterate theta_0^{T+1}
   std::optional<RateTheoremSummaryRecord> theorem;  ///< theorem schedule only
   std::optional<RateControlsRecord> controls;       ///< absent in files written before the controls
+  std::optional<RateVarianceRecord> variance;       ///< `variance_dominated`; absent in files written before it
 };
 
 inline constexpr const char* kRateDocumentKind = "rate-study";

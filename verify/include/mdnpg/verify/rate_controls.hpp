@@ -32,6 +32,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mdnpg/verify/rate_fit.hpp"
@@ -90,5 +91,71 @@ std::vector<RateControlResult> run_rate_controls(const RateStudyOptions& o, cons
 
 /// One line: "the study can tell -1/3 from -2/3 at S seeds" or "... lacks the power ...".
 std::string power_summary(const std::vector<RateControlResult>& controls);
+
+// The variance-dominated instance: the real stochastic estimators on the same J_lambda.
+//
+// The controls inject Gaussian noise into exact gradients. Here the noise is the REINFORCE
+// estimator's own: n = 4 agents on a ring, every agent on the controls' Garnet (identical tasks,
+// so J_lambda = V + lambda G is the global objective and theta*_lambda its maximizer), every
+// estimator the entropy-regularized one (g + lambda g_G, unbiased for grad J_lambda; MdnpgOptions::
+// entropy_weight, baselines.hpp), started at theta*_lambda. J_lambda's maximizer is a stochastic
+// policy, so the estimator's variance sigma^2 does not vanish where the iterates stay. Three
+// algorithms under one schedule, the study's practical one (eta = c_eta n^{2/3} T^{-1/3},
+// B = the Corollary's), differing only in variance reduction:
+//   "mdnpg"                           beta = min(1, c_beta n^{1/3} T^{-2/3}): the momentum estimator's
+//                                     error is of order beta sigma^2 + eta^2/beta: T^{-2/3} (the Theorem's rate);
+//   "mdnpg, beta = 1 (no variance reduction)"  v = g: the same loop (tracking, Fisher
+//                                     preconditioner) with the estimator's full variance: the SGD
+//                                     floor eta sigma^2, T^{-1/3};
+//   "decentralized-pg"                entropy-pg (DGD, Zeng et al.): no tracking, no momentum: T^{-1/3}.
+// The constants: c_eta = 0.03 (eta = 0.035 at T = 10, 0.0035 at T = 10^4), c_beta = c_B = 1. The
+// estimator's variance here is large (|g_lambda| ~ 30: the entropy bonus adds lambda H log A to
+// every return), so the SGD floor eta sigma^2 saturates ||grad J_lambda||^2 (at about 3) for the
+// study's c_eta = 1: measured, c_eta = 0.3 gave slopes near 0 and MDNPG's momentum error grew with
+// T (eta^2/beta = c_eta^2/c_beta is then far above the Theorem's beta >= beta_min(eta)). At
+// c_eta <= 0.003 the floor has not built up by T (eta T < 1/curvature): m(T) rises with T. Between,
+// the small T of the grid are still pre-asymptotic, which flattens both fits; the top-decade fit
+// shows the local slopes.
+// Measured: the quantity the Theorem bounds for the objective ascended, the mean over t = 0..T and
+// the agents of ||grad J_lambda(theta_i^t)||^2 (exact, core::exact_entropy_regularized).
+// Reported: each fit's slope and CI against its theory exponent (verdict words for MDNPG only,
+// slope_verdict; the others get kNoVerdict and their distance from -2/3), the paired per-seed
+// difference of slopes between "mdnpg, beta = 1" and "mdnpg" with its 95% t-interval (the slopes
+// separate when it excludes 0), and the seeds each fit's spread needs (seeds_to_separate).
+struct VarianceStudyOptions {
+  double lambda = 3.0;  ///< the controls' entropy weight (a floor of curvature order lambda)
+  int agents = 4;       ///< on the study's ring (uniform weights, rho = 1/3)
+  /// The schedule's constants (corollary_schedule): c_eta below the study's, see rate_controls.hpp.
+  ScheduleConstants constants{.c_eta = 0.03, .c_beta = 1.0, .c_batch = 1.0};
+};
+
+/// One algorithm of the variance-dominated instance and its fit.
+struct VarianceFit {
+  std::string name;
+  double expected_exponent = 0;  ///< theory: -2/3 for mdnpg, -1/3 without variance reduction
+  std::vector<int> iterations;
+  std::vector<std::vector<double>> measured;  ///< [seed][T index]
+  SlopeEstimate estimate;
+  /// The same fit on the grid's top decade only (T >= T_max/10; needs two such T, else seeds = 0):
+  /// the local slope, once the pre-asymptotic small T are left out.
+  SlopeEstimate top_decade;
+  std::string verdict;  ///< slope_verdict for mdnpg; kNoVerdict otherwise
+  int seeds_needed = 0;
+};
+struct VarianceStudyResult {
+  VarianceStudyOptions options;
+  std::vector<VarianceFit> fits;  ///< mdnpg, mdnpg beta = 1, decentralized-pg
+  SlopeEstimate difference;       ///< per seed: slope(mdnpg, beta = 1) - slope(mdnpg)
+  bool separate = false;          ///< the difference's 95% CI lies above 0
+  std::string summary;
+};
+
+/// The names and theory exponents of the three algorithms, in VarianceStudyResult::fits order.
+std::vector<std::pair<std::string, double>> variance_algorithms();
+/// m(T) of algorithm k (variance_algorithms order) with T iterations from theta0 and run seed `seed`.
+double run_variance_cell(const RateStudyOptions& o, const VarianceStudyOptions& v, std::size_t k, int T,
+                         std::uint64_t seed, const std::vector<double>& theta0);
+/// All three on o's T grid and seeds (cells in parallel on o.threads; bit-identical for any count).
+VarianceStudyResult run_variance_study(const RateStudyOptions& o, const VarianceStudyOptions& v = {});
 
 }  // namespace mdnpg::verify

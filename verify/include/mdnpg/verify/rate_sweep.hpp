@@ -21,9 +21,19 @@ struct RateStudyResult {
   FisherSnapshot fisher;
   /// The controls with known rates (rate_controls.hpp), on the study's T grid and seeds.
   std::vector<RateControlResult> controls;
+  /// The variance-dominated instance (rate_controls.hpp), on the study's T grid and seeds, when
+  /// carries_variance_study (empty fits otherwise).
+  VarianceStudyResult variance;
   int cells_from_disk = 0;           ///< read back instead of computed
   int cells_recomputed_invalid = 0;  ///< a cell file was present but unreadable or of another study
 };
+
+/// Whether a study runs the variance-dominated instance: the practical schedule's multi-task
+/// study (the instance has its own schedule and identical tasks, so the theorem-schedule and
+/// --same-model studies would recompute the same numbers).
+inline bool carries_variance_study(const RateStudyOptions& o) {
+  return o.schedule == RateScheduleKind::Practical && !o.same_model;
+}
 
 /// Called (serialised) after every finished cell: done, total, read from disk so far.
 using RateProgress = std::function<void(int done, int total, int from_disk)>;
