@@ -161,7 +161,10 @@ std::vector<CheckResult> check_accumulated_error_x_pathwise(const RunInstance& r
     if (T < N) sd += r.states[T].d.squaredNorm();  // d^{T+1} does not exist: its omission only lowers the bound
     if (T >= 1) sy += core::consensus_error(r.states[T - 1].y);  // y^T
     const double rhs = 4 * c.G * c.G * eta2 / (m2 * om * om * om) * sd + 8 * eta2 / (m2 * om * om) * sy;
-    const double tol = (1e-12 + 8.0 * static_cast<double>(T + 2) * c.n * kU) * (sx + rhs) + 1e-14;
+    // Sums of T + 2 consensus errors and squared norms (each n d products and sums, n means) and
+    // their products with constants: m = (T + 2)(n d + n) + 4 (T + 2) n + 8 roundings on sx + rhs.
+    const double nd = c.n * static_cast<double>(r.states.front().theta.rows()), terms = static_cast<double>(T + 2);
+    const double tol = rounding_tolerance(terms * (nd + c.n) + 4 * terms * c.n + 8, sx + rhs);
     out.push_back(
         check_le("accumulatedErrorX: pathwise", eq, sx, rhs, tol, r.description + "; prefix T = " + std::to_string(T)));
   }

@@ -11,7 +11,7 @@
 //           (all A^S of them, when A^S <= 4096): a limit of softmax policies, so <= V*.
 // When the agents share one dynamics (collaborative RL) the DP optimum of the averaged reward is
 // used instead when smaller (B13 (S3)). Checks lower <= upper and |upper| <= R (1 - gamma^H)/(1 - gamma). The tolerance
-// of each DP is a few H S A u |V| (default check_le tolerance 1e-12 |rhs| covers it for these sizes). What it can show:
+// of each DP is a few H S A u |V|: rounding_tolerance(dp_operations + 2, bound), derived below. What it can show:
 // V is bounded (trivially true for finite tabular MDPs) and how wide the bracket on V* (hence on Delta of the Theorem)
 // is. What it cannot show: the exact V* (the sup over stationary softmax policies is not a DP quantity).
 #include <cmath>

@@ -7,8 +7,8 @@
 // parametrisation's local score Phi_s (e_a - pi_s), and max over s of the spectral norm of the
 // local Hessian -Phi_s (diag pi_s - pi_s pi_s^T) Phi_s^T (symmetric eigen-solver). Compared with
 // the run's G (2 per softmax block: 2 tabular, 2n for a product policy) and M = 1/2 (B14). The
-// inputs are probabilities in [0, 1]; the default check_le tolerance (1e-12 relative) exceeds the
-// few-ulp error of these O(A) sums.
+// inputs are probabilities in [0, 1]; the tolerances are the rounding of these O(A) sums
+// (rounding_tolerance(3 A + 2 I + 4, G) and (I^2 + 3 A + 4, M), I the largest support).
 // What it can show: whether G and M bound the scores and Hessians at the visited and probed
 // parameters, and how close they come (the ratio: G is a sup approached only as a policy becomes
 // deterministic on an action other than a, M at the uniform two-action policy). What it cannot

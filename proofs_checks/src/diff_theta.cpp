@@ -23,9 +23,12 @@ std::vector<CheckResult> check_diff_theta(const RunInstance& r, const PaperConst
     const double rhs = 9 * core::consensus_error(st.theta) + 12 * eta2 * rho2 / m2 * core::consensus_error(st.y) +
                        6 * c.G * c.G * eta2 / m2 * st.d.squaredNorm();
     // theta^t = fl(W (theta^{t-1} + eta d^{t-1})): the difference loses n u (||theta|| + eta||d||)
-    // per entry, so lhs is accurate to 4 n u (||theta^{t-1}|| + eta ||d^{t-1}||)^2 + default.
+    // per entry, so lhs is accurate to 4 n u (||theta^{t-1}|| + eta ||d^{t-1}||)^2. rhs: two
+    // consensus errors and a squared norm of d x n matrices (n d products and sums, n means each)
+    // times products of constants: m = 3 (n d + n) + 12 roundings on |rhs|.
     const double scale = st.theta.norm() + r.options.step_size * st.d.norm();
-    const double tol = 1e-12 * std::abs(rhs) + 1e-14 + 4.0 * c.n * kU * scale * scale;
+    const double nd = c.n * static_cast<double>(st.theta.rows());
+    const double tol = rounding_tolerance(3 * (nd + c.n) + 12, rhs) + 4.0 * c.n * kU * scale * scale;
     out.push_back(check_le("diff theta", eq, lhs, rhs, tol, at(r, st.t + 1) + " (theta^t vs theta^{t-1})"));
   }
   return out;

@@ -28,9 +28,11 @@ std::vector<CheckResult> check_y2(const RunInstance& r, const PaperConstants& c)
     const double rhs = (1 + rho2) / 2 * core::consensus_error(y_prev) + coef * dv2;
     // Tolerance: y^{t+1} = fl(W (y^t + v^t - v^{t-1})) carries an entry error of about n u times the
     // size of the mixed terms; its effect on lhs is at most 2 sqrt(lhs) |err| + |err|^2, bounded by
-    // 8 n u (||y^t|| + ||v^t|| + ||v^{t-1}||)^2; plus the default relative 1e-12 |rhs| + 1e-14.
+    // 8 n u (||y^t|| + ||v^t|| + ||v^{t-1}||)^2. rhs: a consensus error and a squared norm of d x n
+    // matrices (n d products and sums, n means) times constants: m = 2 (n d + n) + 8 on |rhs|.
     const double scale = y_prev.norm() + st.v.norm() + v_prev.norm();
-    const double tol = 1e-12 * std::abs(rhs) + 1e-14 + 8.0 * c.n * kU * scale * scale;
+    const double nd = c.n * static_cast<double>(st.y.rows());
+    const double tol = rounding_tolerance(2 * (nd + c.n) + 8, rhs) + 8.0 * c.n * kU * scale * scale;
     out.push_back(check_le("eq Y2", eq, lhs, rhs, tol, at(r, st.t) + ", rho = " + format_general(c.rho)));
   }
   return out;

@@ -36,6 +36,9 @@ bool basic_premise(const Lemma6Sequences& s, std::string* why) {
       }
   return true;
 }
+/// The premise's allowance carried into the conclusion, premise_rounding/(1-q); 0 for q >= 1, where
+/// the lemma does not apply and the conclusion is evaluated regardless (negative controls).
+double premise_carry(const Lemma6Sequences& s) { return s.q < 1 ? s.premise_rounding / (1 - s.q) : 0.0; }
 }  // namespace
 
 bool lemma6a_premise(const Lemma6Sequences& s, double rel_tol, std::string* why) {
@@ -66,12 +69,12 @@ bool lemma6b_premise(const Lemma6Sequences& s, double rel_tol, std::string* why)
   return true;
 }
 
-// Sums of up to N + 1 nonnegative terms, each side: 4 (N + 2) u times the sums (plus the
-// relative 1e-12 allowed for a premise built from rounded data).
+// Sums of up to N + 1 nonnegative terms, each side: 4 (N + 2) u times the sums, plus the premise's
+// allowance premise_rounding/(1-q) on them (Lemma6Sequences::premise_rounding).
 std::vector<CheckResult> check_lemma6a(const Lemma6Sequences& s, bool require_premise) {
   const std::string eq = "sum_{t=0}^T a_t <= (a_0 + sum_{t<T} b_t + sum_{t=1}^T c_t + d T)/(1-q)";
   std::string why;
-  if (require_premise && !lemma6a_premise(s, 1e-12, &why))
+  if (require_premise && !lemma6a_premise(s, s.premise_rounding, &why))
     return {not_applicable("lemma6a", eq, CheckKind::PathwiseInequality, s.description + ": premise fails: " + why)};
   std::vector<CheckResult> out;
   double sa = s.a.at(0), sb = 0, sc = 0;
@@ -80,7 +83,7 @@ std::vector<CheckResult> check_lemma6a(const Lemma6Sequences& s, bool require_pr
     sb += s.b[T - 1];
     sc += s.c[T];
     const double rhs = (s.a[0] + sb + sc + s.d * static_cast<double>(T)) / (1 - s.q);
-    const double tol = (1e-12 + 4.0 * static_cast<double>(T + 2) * kU) * (sa + std::abs(rhs)) + 1e-300;
+    const double tol = (premise_carry(s) + 4.0 * static_cast<double>(T + 2) * kU) * (sa + std::abs(rhs)) + 1e-300;
     out.push_back(check_le("lemma6a", eq, sa, rhs, tol,
                            s.description + "; T = " + std::to_string(T) + ", q = " + format_general(s.q)));
   }
@@ -90,7 +93,7 @@ std::vector<CheckResult> check_lemma6a(const Lemma6Sequences& s, bool require_pr
 std::vector<CheckResult> check_lemma6b(const Lemma6Sequences& s, bool require_premise) {
   const std::string eq = "sum_{t=1}^T a_t <= (a_1 + sum_{t=0}^{T-2} b_t + d T)/(1-q)";
   std::string why;
-  if (require_premise && !lemma6b_premise(s, 1e-12, &why))
+  if (require_premise && !lemma6b_premise(s, s.premise_rounding, &why))
     return {not_applicable("lemma6b", eq, CheckKind::PathwiseInequality, s.description + ": premise fails: " + why)};
   std::vector<CheckResult> out;
   if (s.a.size() < 3) return out;
@@ -99,7 +102,7 @@ std::vector<CheckResult> check_lemma6b(const Lemma6Sequences& s, bool require_pr
     sa += s.a[T];
     sb += s.b[T - 2];
     const double rhs = (s.a[1] + sb + s.d * static_cast<double>(T)) / (1 - s.q);
-    const double tol = (1e-12 + 4.0 * static_cast<double>(T + 2) * kU) * (sa + std::abs(rhs)) + 1e-300;
+    const double tol = (premise_carry(s) + 4.0 * static_cast<double>(T + 2) * kU) * (sa + std::abs(rhs)) + 1e-300;
     out.push_back(check_le("lemma6b", eq, sa, rhs, tol,
                            s.description + "; T = " + std::to_string(T) + ", q = " + format_general(s.q)));
   }
@@ -134,6 +137,11 @@ std::vector<CheckResult> check_lemma6_on_run(const RunInstance& r, const PaperCo
   Lemma6Sequences s;
   s.q = (1 + rho2) / 2;
   s.d = 0;
+  // The premise is eqErrorX (or eq tmp1) on the run's iterates: it holds up to the rounding of
+  // those steps, m = 12 (2n + n d + 1) + 40 operations on the step's largest term
+  // (lemma_error_x_steps.cpp step_tolerance), taken relative to the premise's right-hand side.
+  const double nd = c.n * static_cast<double>(r.states.front().theta.rows());
+  s.premise_rounding = rounding_tolerance(12 * (2 * c.n + nd + 1) + 40, 1.0);
   s.a.resize(N);
   s.b.assign(N, 0.0);
   s.c.assign(N, 0.0);

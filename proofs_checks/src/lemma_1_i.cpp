@@ -7,7 +7,7 @@
 // spectral norm by the symmetric eigen-solver, at every iterate theta_i^t and at probe theta
 // (random, entries up to +-1, 10, 100); and ||grad V(x) - grad V(x')|| <= L ||x - x'|| for the
 // pairs (theta_i^t, theta_i^{t+1}) and (theta_0^t, theta_{n-1}^t), with the exact gradient. The
-// default check_le tolerance (1e-12 relative) covers the O(d H S A u) rounding of these sums.
+// tolerances are the rounding of the DP chains (rounding_tolerance(dp_chain + ..., L), derived beside each call).
 // What it can show: whether L bounds the curvature where evaluated, and by how much (the ratio: L
 // is a worst case over all theta, so a large margin means a vacuous constant, which then enters
 // every step-size condition). What it cannot show: the sup over all theta.

@@ -9,8 +9,8 @@
 // probability, so the set is the same for theta and theta~), g(tau; theta) by the sampled
 // estimator of lib/ (core::reinforce_gradient, the code the algorithm runs), for the pairs
 // (theta_i^t, theta_i^{t+1}) (agent i's model), (theta_0^t, theta_{n-1}^t) and consecutive probe
-// thetas (every model). Default check_le tolerance (1e-12 relative): g is a sum of H scores times
-// a return, a few H u relative.
+// thetas (every model). Tolerances: g is a sum of H scores times a return, m roundings (derived
+// beside each call, rounding_tolerance(m, ...)).
 // What it can show: whether L_g and C_g bound the estimator on every trajectory, and the margin.
 // What it cannot show: models too large to enumerate (NotApplicable, with the trajectory count).
 #include <cmath>

@@ -28,6 +28,17 @@ namespace mdnpg::proofs_checks {
 using namespace path_detail;
 
 namespace {
+/// The tolerance of `lemma jiang2021: recursion` and its bound, on d parameters and horizon H:
+/// E[v | F_t] - grad V_i(theta_i^{t+1}) is a difference of DP sums of size `scale`, each with
+/// O(d H) rounded operations: error eps = 64 d H u scale per entry, on the squared norm
+/// 2 sqrt(|lhs|) eps sqrt(d) + d eps^2; the trace covariances and the bound's terms are DP sums
+/// of the same O(d H) operations on their own size: rounding_tolerance(32 d H, |lhs| + |rhs|).
+double recursion_tolerance(double lhs, double rhs, double scale, double d, double H) {
+  const double eps = 64.0 * d * H * kU * scale;
+  return 2 * std::sqrt(std::abs(lhs)) * eps * std::sqrt(d) + d * eps * eps +
+         rounding_tolerance(32 * d * H, std::abs(lhs) + std::abs(rhs));
+}
+
 std::vector<double> col(const Eigen::MatrixXd& X, Eigen::Index i) {
   return std::vector<double>(X.col(i).data(), X.col(i).data() + X.rows());
 }
@@ -139,12 +150,8 @@ std::vector<CheckResult> check_v_recursion_identity(const RunInstance& r) {
     const auto s = step_moments(r.models, st.theta, r.states[k + 1].theta, st.v, beta, r.options.baseline);
     const Eigen::VectorXd ebar = st.v.rowwise().mean() - st.exact.grad_local.rowwise().mean();
     const double rhs = (1 - beta) * (1 - beta) * ebar.squaredNorm() + st.exact.agent.col(4).sum() / (n * n);
-    // The conditional mean minus grad V_i(theta_i^{t+1}) is a difference of DP sums of size
-    // `scale`, each with O(d H) rounded operations: error eps = 64 d H u scale per entry; on the
-    // squared norm 2 sqrt(lhs) eps sqrt(d) + d eps^2, plus 1e-12 relative for the trace covariances.
-    const double eps = 64.0 * d * H * kU * s.scale;
-    const double tol = 2 * std::sqrt(std::abs(s.lhs)) * eps * std::sqrt(d) + d * eps * eps +
-                       1e-12 * (std::abs(s.lhs) + std::abs(rhs)) + 1e-14;
+    // recursion_tolerance: the DP sums' rounding, derived above.
+    const double tol = recursion_tolerance(s.lhs, rhs, s.scale, d, H);
     out.push_back(
         check_identity("lemma jiang2021: recursion",
                        "E[||ebar^{t+1}||^2 | F_t] = (1-beta)^2 ||ebar^t||^2 + (1/n^2) sum_i tr Cov(v_i^{t+1} | F_t)",
@@ -156,6 +163,7 @@ std::vector<CheckResult> check_v_recursion_identity(const RunInstance& r) {
 std::vector<CheckResult> check_v_recursion_bound(const RunInstance& r, const PaperConstants& c) {
   std::vector<CheckResult> out;
   const double beta = r.options.momentum, n = c.n;
+  const double d = static_cast<double>(r.states.at(0).theta.rows()), H = r.models.mdps.at(0).horizon();
   for (std::size_t k = 0; k + 1 < r.states.size(); ++k) {
     const auto& st = r.states[k];
     const auto s = step_moments(r.models, st.theta, r.states[k + 1].theta, st.v, beta, r.options.baseline);
@@ -171,7 +179,7 @@ std::vector<CheckResult> check_v_recursion_bound(const RunInstance& r, const Pap
                                          std::string("E[||ebar^{t+1}||^2 | F_t] <= (1-beta)^2 ||ebar^t||^2 + 2 beta^2 "
                                                      "nubar^2/n + 4 Phi^2/n^2 ||theta^{t+1} - theta^t||^2, ") +
                                              name,
-                                         s.lhs, rhs, 1e-10 * (std::abs(s.lhs) + std::abs(rhs)) + 1e-14,
+                                         s.lhs, rhs, recursion_tolerance(s.lhs, rhs, s.scale, d, H),
                                          at(r, st.t) + ", " + name + " = " + format_general(nu2))));
     }
   }

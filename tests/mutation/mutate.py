@@ -5,6 +5,7 @@
                                 source file of tabular/, lib/ and proofs_checks/ (a flipped
                                 comparison, a dropped or swapped sign, a wrong constant, min for max,
                                 || for &&, a negated branch), chosen deterministically from the file
+  mutate.py relocate            after an edit: move each mutation to the line that now holds its text
   mutate.py run [--only RE] [--ids A,B] [--skip-done] [--limit K] [--scratch DIR] [--timeout S]
                                 copy the working tree to a scratch folder, build it once, then for
                                 each mutation: apply it, rebuild, run the unit and property tests and
@@ -98,6 +99,44 @@ def generate(per_file=2):
         for r in rows:
             fh.write("\t".join(r) + "\n")
     print(f"wrote {LIST}: {len(rows)} mutations over {len({r[1] for r in rows})} files")
+
+
+def relocate():
+    """Follow each mutation's line after an edit: where its line number no longer holds its
+    original text but exactly one line of the file does, move it there (new id, as generate would
+    give it); mutations whose text is gone are listed (rerun generate for their file)."""
+    with open(LIST, encoding="utf-8") as fh:
+        header, *rows = [l.rstrip("\n") for l in fh]
+    out, moved, gone = [header], 0, []
+    for line in rows:
+        if not line:
+            continue
+        mid, path, line_no, rule, orig, mutated = line.split("\t")
+        with open(os.path.join(ROOT, path), encoding="utf-8") as fh:
+            src = [l.strip() for l in fh.read().split("\n")]
+        i = int(line_no) - 1
+        if i < len(src) and src[i] == orig:
+            out.append(line)
+            continue
+        hits = [k for k, l in enumerate(src) if l == orig]
+        if not hits:  # moved to another source file of the list's folders?
+            found = []
+            for rel in sources():
+                with open(os.path.join(ROOT, rel), encoding="utf-8") as fh:
+                    found += [(rel, k) for k, l in enumerate(x.strip() for x in fh.read().split("\n")) if l == orig]
+            if len(found) == 1:
+                path, hits = found[0][0], [found[0][1]]
+        if not hits:
+            gone.append(f"{mid} {path}:{line_no}")
+            out.append(line)
+            continue
+        k = min(hits, key=lambda h: abs(h - i)) + 1  # several: the one nearest its old line
+        new_id = hashlib.sha256(f"{path}:{k}:{orig}".encode()).hexdigest()[:8]
+        out.append("\t".join([new_id, path, str(k), rule, orig, mutated]))
+        moved += 1
+    with open(LIST, "w", encoding="utf-8") as fh:
+        fh.write("\n".join(out) + "\n")
+    print(f"relocated {moved} mutations; {len(gone)} whose line is gone: {', '.join(gone) or 'none'}")
 
 
 def read_list():
@@ -265,6 +304,7 @@ def main():
     ap = argparse.ArgumentParser()
     sub = ap.add_subparsers(dest="cmd", required=True)
     sub.add_parser("generate")
+    sub.add_parser("relocate")
     r = sub.add_parser("run")
     r.add_argument("--only", default="")
     r.add_argument("--limit", type=int, default=0)
@@ -274,7 +314,12 @@ def main():
     r.add_argument("--timeout", type=int, default=1800)
     r.add_argument("--result", default=os.path.join(HERE, "LAST_RESULT.md"), help="where to write the result table")
     a = ap.parse_args()
-    generate() if a.cmd == "generate" else run(a)
+    if a.cmd == "generate":
+        generate()
+    elif a.cmd == "relocate":
+        relocate()
+    else:
+        run(a)
 
 
 if __name__ == "__main__":

@@ -73,6 +73,12 @@ struct Lemma6Sequences {
   std::vector<double> a, b, c;  ///< a_0..a_N, b_0..b_N, c_0..c_N
   double q = 0.5;               ///< the lemma's gamma in (0, 1)
   double d = 0;                 ///< the constant d (the paper asks d > 0; d = 0 is its limit)
+  /// The relative rounding the data carry in the premise (its derivation beside the sequences'
+  /// builder): the default is that of the premise's own four operations on exact data,
+  /// rounding_tolerance(4, 1) = 8 u (the equality sequences are fl(q a + q b + c + d)). It is the
+  /// premise's allowance, and the conclusion's tolerance gains premise_rounding/(1-q) on its sums
+  /// (a slack of e_t in each premise step adds sum_t e_t/(1-q) to the conclusion).
+  double premise_rounding = rounding_tolerance(4, 1.0);
   std::string description;
 };
 /// Premise of `lemma6a` on t = 1..N: a_t <= q a_{t-1} + q b_{t-1} + c_t + d, q in (0,1), all >= 0.
