@@ -28,20 +28,13 @@
 #include <cmath>
 
 #include "mdnpg/proofs_checks/checks.hpp"
+#include "path_internal.hpp"
 
 namespace mdnpg::proofs_checks {
 namespace {
 
 const Eigen::MatrixXd& theta_after(const RunInstance& r, std::size_t k) {
   return k + 1 < r.states.size() ? r.states[k + 1].theta : r.theta_final;
-}
-
-/// The rounding of one step: consensus errors and norms of d x n matrices (n + n d + 1 roundings
-/// each), the mixing products (n more per entry), a dozen of them with products of constants:
-/// m = 12 (2n + n d + 1) + 40, on the step's largest term `scale`.
-double step_tolerance(const RunInstance& r, double scale) {
-  const double n = static_cast<double>(r.W.rows()), d = r.models.parametrization->num_params();
-  return rounding_tolerance(12 * (2 * n + n * d + 1) + 40, scale);
 }
 
 struct Step {
@@ -77,6 +70,19 @@ std::vector<ProofStep> error_x_step_labels() {
           {"eq d: step last", pd + "the last inequality, (1/mu_F + 1/G)^2 <= 4/mu_F^2", false}};
 }
 
+std::string error_x_step_structural(const std::string& label) {
+  if (label == "eqErrorX: step (a)" || label == "eqErrorX2: step Young")
+    return "Young's ||a + b||^2 <= (1+c)||a||^2 + (1+1/c)||b||^2 holds for every c > 0 and all a, b: it cannot fail";
+  if (label == "eqErrorX: step algebra")
+    return "(1+gamma) rho^2 = (1+rho^2)/2 and (1+1/gamma) rho^2 = (1+rho^2) rho^2/(1-rho^2) for gamma = "
+           "(1-rho^2)/(2 rho^2): an identity of the constants, true for every rho in (0, 1)";
+  if (label == "eq d: step triangle") return "the triangle inequality holds for all vectors: it cannot fail";
+  if (label == "eq d: step square") return "(a + b)^2 <= 2 a^2 + 2 b^2 for all reals: it cannot fail";
+  if (label == "eq d: step algebra")
+    return "(1/2)(1/mu_F - 1/G)^2 G^2 = (1/2)(G/mu_F - 1)^2: an identity of the constants";
+  return "";
+}
+
 std::vector<CheckResult> check_error_x_steps(const RunInstance& r, const PaperConstants& c) {
   std::vector<CheckResult> out;
   const double eta = r.options.step_size, rho2 = c.rho * c.rho, mu = c.mu_F, G = c.G;
@@ -95,9 +101,11 @@ std::vector<CheckResult> check_error_x_steps(const RunInstance& r, const PaperCo
                          (G * G / (mu * mu) + 4 / (mu * mu)) * (d2 + y2);
     const std::string w = r.description + "; t = " + std::to_string(st.t) + ", rho = " + format_value(c.rho);
     auto add = [&](const std::string& label, const Step& s, double before, double after, double extra_tol = 0) {
-      const double tol = step_tolerance(r, std::max({before, after, scale})) + extra_tol;
-      out.push_back(s.identity ? check_identity(label, s.printed, before, after, tol, w)
-                               : check_le(label, s.printed, before, after, tol, w));
+      const double tol = path_detail::proof_step_tolerance(r, std::max({before, after, scale})) + extra_tol;
+      auto res = s.identity ? check_identity(label, s.printed, before, after, tol, w)
+                            : check_le(label, s.printed, before, after, tol, w);
+      const std::string why = error_x_step_structural(label);
+      out.push_back(why.empty() ? std::move(res) : as_structural(std::move(res), why));
     };
     // Part 1 and part 2 share E0 and E1.
     const double E0 = core::consensus_error(theta_after(r, k));

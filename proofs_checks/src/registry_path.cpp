@@ -79,7 +79,7 @@ std::vector<Lemma6Sequences> random_equality_sequences(std::uint64_t seed, bool 
 }  // namespace
 
 std::vector<Statement> path_statements() {
-  return {
+  std::vector<Statement> statements = {
       on_runs("eq Y2", "proof of Lemma lemma tracking, eq. Y2, pathwise", CheckKind::PathwiseInequality, check_y2),
       on_runs("diff theta", "proof of Lemma lemma tracking, eq. diff theta, pathwise", CheckKind::PathwiseInequality,
               check_diff_theta),
@@ -167,6 +167,22 @@ std::vector<Statement> path_statements() {
       on_runs("lemma jiang2021: recursion bound", "its inequality form, conditional on F_t",
               CheckKind::ConditionalInequality, check_v_recursion_bound),
   };
+  // The proof of Lemma lemma tracking, one statement per printed step (lemma_tracking_steps.cpp).
+  for (const auto& step : tracking_step_labels()) {
+    const std::string label = step.label;
+    const bool on_constants = label.rfind("eq Y3:", 0) == 0 || label.rfind("Error Y:", 0) == 0;
+    statements.push_back(on_runs(label, step.reference,
+                                 on_constants    ? CheckKind::Arithmetic
+                                 : step.identity ? CheckKind::Identity
+                                                 : CheckKind::PathwiseInequality,
+                                 [label](const RunInstance& r, const PaperConstants& c) {
+                                   std::vector<CheckResult> mine;
+                                   for (auto& x : check_tracking_steps(r, c))
+                                     if (x.label == label) mine.push_back(std::move(x));
+                                   return mine;
+                                 }));
+  }
+  return statements;
 }
 
 }  // namespace mdnpg::proofs_checks

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "mdnpg/proofs_checks/checks.hpp"
+#include "mdnpg/proofs_checks/path_checks.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
 #include "mdnpg/tabular/error.hpp"
 #include "support/graphs.hpp"
@@ -110,6 +111,62 @@ TEST(ChecksTest, ErrorXProofStepsFollowAndEachFailsWithoutItsFact) {
   bad = c;
   bad.mu_F = 2 * c.mu_F;  // eig(H) <= 1/mu_F is false: ||H - cI|| exceeds (1/mu_F - 1/G)/2
   EXPECT_GT(step(bad, "eq d: step (a)").violations, 0);
+}
+
+// The proof of Lemma lemma tracking step by step: every printed step follows on a paper-conforming
+// run; the steps that cannot fail are Structural, with their reason; each of the others fails when
+// the fact it uses is broken (a negative control per step family).
+TEST(ChecksTest, TrackingProofStepsFollowAndEachFailsWithoutItsFact) {
+  const auto r = instance(ring_W(5), 0.2);
+  const auto c = paper_constants(r);
+  auto step = [&](const RunInstance& run, const PaperConstants& k, const std::string& label) {
+    std::vector<CheckResult> mine;
+    for (const auto& x : check_tracking_steps(run, k))
+      if (x.label == label) mine.push_back(x);
+    return mine;
+  };
+  for (const auto& s : tracking_step_labels()) {
+    const auto res = step(r, c, s.label);
+    const auto sum = summarize(res);
+    EXPECT_GT(sum.evaluated, 0) << s.label;
+    EXPECT_EQ(sum.violations, 0) << s.label << ": " << sum.worst.witness;
+    const bool structural = !tracking_step_structural(s.label).empty();
+    for (const auto& x : res) {
+      if (x.verdict != Verdict::NotApplicable) {
+        EXPECT_EQ(x.evidence == Evidence::Structural, structural) << s.label;
+      }
+    }
+  }
+  auto bad = c;
+  bad.rho = 0.5 * c.rho;  // ||W - J/n|| understated: the operator-norm steps fail
+  EXPECT_GT(summarize(step(r, bad, "eq Y1: step norm")).violations, 0);
+  EXPECT_GT(summarize(step(r, bad, "eq Y2: step norm")).violations, 0);
+  bad.rho = 0.0;  // "the graph mixes perfectly": eqErrorX2's bound drops to 0 and step (a) fails
+  EXPECT_GT(summarize(step(r, bad, "diff theta: step (a)")).violations, 0);
+  bad = c;
+  bad.G = 0.5 * c.mu_F;  // G < mu_F: step (c)'s 3 G^2 rho^2/mu_F^2 + 3 <= 6 G^2/mu_F^2 fails
+  EXPECT_GT(summarize(step(r, bad, "diff theta: step (c)")).violations, 0);
+  bad = c;
+  bad.rho = 1.2;  // rho > 1: (1+rho^2) rho^2 <= 2 fails
+  EXPECT_GT(summarize(step(r, bad, "eq Y3: step rho < 1")).violations, 0);
+  // A row-stochastic but not column-stochastic W: thetabar^t - thetabar^{t-1} != eta dbar^{t-1}.
+  Eigen::MatrixXd Wr = ring_W(5);
+  Wr.row(0) << 0.8, 0.2, 0, 0, 0;
+  const auto rr = instance(Wr, 0.2);
+  EXPECT_GT(summarize(step(rr, paper_constants(rr), "diff theta: step mean")).violations, 0);
+  // A corrupted tracker (y^4 shifted): the update step fails at t = 3 and t = 4.
+  auto rc = r;
+  rc.states[3].y.array() += 0.5 * rc.states[3].y.cwiseAbs().maxCoeff() + 1.0;
+  rc.states[3].y(0, 0) += 1.0;
+  EXPECT_GE(summarize(step(rc, c, "eq Y2: step update")).violations, 1);
+  auto r0 = r;
+  r0.states[0].y(0, 1) += 1.0;  // y^1 != W v^0
+  EXPECT_GT(summarize(step(r0, c, "eq Y1: step mixing")).violations, 0);
+  // Error Y's coefficient step at an eta above the condition's: the run's-eta row is not applicable.
+  bool na = false;
+  for (const auto& x : step(instance(ring_W(5), 5.0), c, "Error Y: step coefficient"))
+    na = na || x.verdict == Verdict::NotApplicable;
+  EXPECT_TRUE(na);
 }
 
 }  // namespace

@@ -82,6 +82,8 @@ struct ProofStep {
   bool identity = false;
 };
 std::vector<ProofStep> error_x_step_labels();
+/// Why an errorX / eq d step cannot fail (it is then Structural evidence), "" for the others.
+std::string error_x_step_structural(const std::string& label);
 /// The fact proved after `eig of H`: ||F(theta)|| <= G, per agent and t, undamped exact Fisher.
 std::vector<CheckResult> check_fisher_norm_le_G(const RunInstance& r, const PaperConstants& c);
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mdnpg/proofs_checks/check_result.hpp"
+#include "mdnpg/proofs_checks/checks.hpp"
 #include "mdnpg/proofs_checks/instance.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
 
@@ -24,6 +25,17 @@ const Eigen::MatrixXd& path_next_theta(const RunInstance& r, std::size_t k);
 /// `eq Y2` [PATH], every t = 0..T (y^0 = 0, v^{-1} = 0):
 /// ||y^{t+1} - 1 ybar^{t+1}||^2 <= (1+rho^2)/2 ||y^t - ..||^2 + (1+rho^2) rho^2/(1-rho^2) ||v^t - v^{t-1}||^2.
 std::vector<CheckResult> check_y2(const RunInstance& r, const PaperConstants& c);
+
+/// The proof of Lemma `lemma tracking` step by step (src/lemma_tracking_steps.cpp): one result per
+/// printed step (and t), labelled "eq Y1: step ...", "eq Y2: step ...", "diff theta: step ...",
+/// and the steps on constants "eq Y3: step rho < 1", "Error Y: step algebra", "Error Y: step
+/// coefficient" (Condition evidence); `eq Y1`, `eq Y2`, `diff theta`, `eq Y3`, `Error Y` are the
+/// composed statements.
+std::vector<CheckResult> check_tracking_steps(const RunInstance& r, const PaperConstants& c);
+/// The step labels, in the proof's order.
+std::vector<ProofStep> tracking_step_labels();
+/// Why a tracking step cannot fail (it is then Structural evidence), "" for the others.
+std::string tracking_step_structural(const std::string& label);
 
 /// `diff theta` [PATH], t = 1..T+1: ||theta^t - theta^{t-1}||^2 <= 9 ||theta^{t-1} - ..||^2
 /// + 12 eta^2 rho^2/mu_F^2 ||y^t - ..||^2 + 6 G^2 eta^2/mu_F^2 ||d^{t-1}||^2.
