@@ -149,6 +149,14 @@ TEST(CirculantEngine, DetectionFindsTheLevelsAndRefusesAPerturbedEntry) {
   const SparseMatrix path = mixing_matrix(path_graph(12), WeightScheme::Metropolis);
   EXPECT_FALSE(circulant_symbol(path));
   EXPECT_THROW(spectral_analysis(bad, {.engine = Engine::Circulant}), InvalidInput);
+  // One agent, W = [1]: a circulant of order 1 (c(0) = 1), so the circulant engine takes it
+  // (mutation fdea3e94 refused n = 1).
+  SparseMatrix one(1, 1);
+  one.insert(0, 0) = 1.0;
+  const auto c1 = circulant_symbol(one);
+  ASSERT_TRUE(c1);
+  EXPECT_EQ(c1->m1 * c1->m2, 1);
+  EXPECT_EQ(spectral_analysis(one, {.engine = Engine::Circulant}).rho.value, 0.0);
   // Auto falls back to the sparse engine above the dense limit.
   EXPECT_EQ(spectral_analysis(bad, {.engine = Engine::Auto, .dense_limit = 10}).engine, Engine::Sparse);
 }

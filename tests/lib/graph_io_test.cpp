@@ -98,6 +98,16 @@ TEST(GraphIo, SparseLayout) {
   EXPECT_EQ(f.format, "sparse");
   EXPECT_EQ(f.W.nonZeros(), 3);
   EXPECT_EQ(f.W.coeff(1, 2), 1.0);
+  EXPECT_TRUE(f.validation.nonnegative);
+  // An explicit zero weight is nonnegative (mutation 25b266bc flagged w <= 0): accepted, not stored.
+  const MatrixFile z =
+      parse_matrix_json(json::parse(R"({"num_agents": 2, "W_sparse": [[0,0,1],[0,1,0],[1,1,1]]})"), "z");
+  EXPECT_TRUE(z.validation.nonnegative);
+  EXPECT_FALSE(z.validation.first_negative.has_value());
+  EXPECT_EQ(z.W.nonZeros(), 2);
+  const MatrixFile neg =
+      parse_matrix_json(json::parse(R"({"num_agents": 2, "W_sparse": [[0,0,1.5],[0,1,-0.5],[1,1,1]]})"), "n");
+  EXPECT_FALSE(neg.validation.nonnegative);  // the control: a negative weight is flagged
   EXPECT_EQ(parse_error(json::parse(R"({"num_agents": 2, "W_sparse": [[0,0,1],[0,0,1]]})")).constraint(),
             "each (i, j) at most once");
   EXPECT_EQ(parse_error(json::parse(R"({"num_agents": 2, "W_sparse": [[0,2,1]]})")).index(), "[0]");
