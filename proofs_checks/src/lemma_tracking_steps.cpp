@@ -24,7 +24,8 @@
 //     (b)      <= the same with 3 eta^2 ||d^{t-1}||^2                      (||dbar||^2 <= ||d||^2/n)
 //     (c)      <= 9 cons(theta^{t-1}) + 12 eta^2 rho^2/mu_F^2 cons(y^t) + 6 G^2 eta^2/mu_F^2 ||d^{t-1}||^2
 //   eq Y3 and Error Y (expectations: their composed forms are `eq Y3` and `Error Y`, exact given
-//   F_t); the steps on constants are conditions:
+//   F_t); the steps on constants are true for every input meeting the premises (Structural, they
+//   check the printed arithmetic):
 //     eq Y3: step rho < 1          (1+rho^2) rho^2 <= 2, which turns 4 and 12 Phi^2 into 8 and 24 Phi^2
 //     Error Y: step algebra        24 Phi^2/(1-rho^2) (9, 12 eta^2 rho^2/mu_F^2, 6 G^2 eta^2/mu_F^2)
 //                                  = (216, 288 eta^2 rho^2/mu_F^2, 144 G^2 eta^2/mu_F^2) Phi^2/(1-rho^2)
@@ -67,6 +68,11 @@ std::string tracking_step_structural(const std::string& label) {
   if (label == "diff theta: step split")
     return "||x + y + z||^2 <= 3 (||x||^2 + ||y||^2 + ||z||^2) for any vectors: it cannot fail";
   if (label == "diff theta: step (b)") return "||dbar||^2 <= ||d||^2/n (Jensen) for every d: it cannot fail";
+  if (label == "eq Y3: step rho < 1") return "(1+rho^2) rho^2 <= 2 for every rho <= 1";
+  if (label == "Error Y: step algebra")
+    return "24 (9, 12, 6) = (216, 288, 144): arithmetic of the printed numbers, true for every input";
+  if (label == "Error Y: step coefficient")
+    return "at eta_max it is (1 - rho^2)^2 >= 0, and the coefficient grows with eta: true for every eta <= eta_max";
   if (label == "diff theta: step (c)")
     return "term by term: 6 rho^2 + 3 <= 9 and 3 G^2 rho^2/mu_F^2 + 3 <= 6 G^2/mu_F^2 hold whenever rho <= 1 and "
            "mu_F <= G (it fails only for rho > 1 or G < mu_F), which every run's constants meet";
@@ -74,12 +80,12 @@ std::string tracking_step_structural(const std::string& label) {
 }
 
 namespace {
-/// Condition evidence for the steps on constants (arithmetic on parameters).
+/// The steps on constants: Structural (they check the printed arithmetic; the reason is in the note).
 CheckResult condition_step(CheckResult r) {
-  r.evidence = Evidence::Condition;
-  return r;
+  const std::string why = tracking_step_structural(r.label);
+  return as_structural(std::move(r), why);
 }
-/// The steps on constants (eq Y3, Error Y), once per run (Condition evidence).
+/// The steps on constants (eq Y3, Error Y), once per run (Structural evidence).
 void tracking_constant_steps(const RunInstance& r, const PaperConstants& c, std::vector<CheckResult>& out) {
   const double eta = r.options.step_size, rho2 = c.rho * c.rho, mu = c.mu_F, G = c.G, Phi2 = c.Phi2;
   const std::string wc = r.description + ", rho = " + format_general(c.rho) + ", Phi^2 = " + format_general(Phi2) +

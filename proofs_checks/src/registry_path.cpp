@@ -76,6 +76,42 @@ std::vector<Lemma6Sequences> random_equality_sequences(std::uint64_t seed, bool 
   }
   return out;
 }
+/// The proofs of Lemma lemma tracking and of the accumulated-error lemmas, one statement per
+/// printed step (lemma_tracking_steps.cpp, accumulated_error_steps.cpp).
+void append_proof_step_statements(std::vector<Statement>& statements) {
+  for (const auto& step : tracking_step_labels()) {
+    const std::string label = step.label;
+    const bool on_constants = label.rfind("eq Y3:", 0) == 0 || label.rfind("Error Y:", 0) == 0;
+    statements.push_back(on_runs(label, step.reference,
+                                 on_constants    ? CheckKind::Arithmetic
+                                 : step.identity ? CheckKind::Identity
+                                                 : CheckKind::PathwiseInequality,
+                                 [label](const RunInstance& r, const PaperConstants& c) {
+                                   std::vector<CheckResult> mine;
+                                   for (auto& x : check_tracking_steps(r, c))
+                                     if (x.label == label) mine.push_back(std::move(x));
+                                   return mine;
+                                 }));
+  }
+  // The steps on constants of the accumulated-error proofs (accumulated_error_steps.cpp).
+  for (const auto& label : accumulated_error_step_labels())
+    statements.push_back(
+        on_runs(label,
+                "proof of Lemma " +
+                    std::string(label.rfind("error accumulated Y", 0) == 0
+                                    ? "accumulated Error Y (Section proof lemma accumulated error Y)"
+                                    : "accumulatedErrorX (Section proof lemma accumulated X)") +
+                    ", a step on constants",
+                label == "error accumulated Y: step lemma6b constants" || label == "error accumulated Y: step A_1"
+                    ? CheckKind::Identity
+                    : CheckKind::Arithmetic,
+                [label](const RunInstance& r, const PaperConstants& c) {
+                  std::vector<CheckResult> mine;
+                  for (auto& x : check_accumulated_error_steps(r, c))
+                    if (x.label == label) mine.push_back(std::move(x));
+                  return mine;
+                }));
+}
 }  // namespace
 
 std::vector<Statement> path_statements() {
@@ -167,21 +203,7 @@ std::vector<Statement> path_statements() {
       on_runs("lemma jiang2021: recursion bound", "its inequality form, conditional on F_t",
               CheckKind::ConditionalInequality, check_v_recursion_bound),
   };
-  // The proof of Lemma lemma tracking, one statement per printed step (lemma_tracking_steps.cpp).
-  for (const auto& step : tracking_step_labels()) {
-    const std::string label = step.label;
-    const bool on_constants = label.rfind("eq Y3:", 0) == 0 || label.rfind("Error Y:", 0) == 0;
-    statements.push_back(on_runs(label, step.reference,
-                                 on_constants    ? CheckKind::Arithmetic
-                                 : step.identity ? CheckKind::Identity
-                                                 : CheckKind::PathwiseInequality,
-                                 [label](const RunInstance& r, const PaperConstants& c) {
-                                   std::vector<CheckResult> mine;
-                                   for (auto& x : check_tracking_steps(r, c))
-                                     if (x.label == label) mine.push_back(std::move(x));
-                                   return mine;
-                                 }));
-  }
+  append_proof_step_statements(statements);
   return statements;
 }
 

@@ -169,6 +169,46 @@ TEST(ChecksTest, TrackingProofStepsFollowAndEachFailsWithoutItsFact) {
   EXPECT_TRUE(na);
 }
 
+// The steps on constants of the accumulated-error proofs: each holds and is Structural (it checks
+// the printed arithmetic) on a paper-conforming run; each fails when a premise it uses is broken
+// (beta > 1, kappa_F understated), and the two steps claimed below the step-size bound, evaluated
+// at a run's eta above it, would fail there (their NotApplicable rows carry lhs > rhs).
+TEST(ChecksTest, AccumulatedErrorStepsOnConstantsFollowAndFailWithoutTheirPremises) {
+  const auto r = instance(ring_W(5), 0.2);
+  const auto c = paper_constants(r);
+  auto step = [&](const RunInstance& run, const PaperConstants& k, const std::string& label) {
+    std::vector<CheckResult> mine;
+    for (const auto& x : check_accumulated_error_steps(run, k))
+      if (x.label == label) mine.push_back(x);
+    return mine;
+  };
+  for (const auto& label : accumulated_error_step_labels()) {
+    const auto res = step(r, c, label);
+    ASSERT_FALSE(res.empty()) << label;
+    EXPECT_EQ(summarize(res).violations, 0) << label << ": " << summarize(res).worst.witness;
+    for (const auto& x : res) {
+      if (x.verdict == Verdict::NotApplicable) {
+        EXPECT_GT(x.lhs, x.rhs) << label;  // outside the bound: where the step could fail, it does
+      } else {
+        EXPECT_EQ(x.evidence, Evidence::Structural) << label;
+        EXPECT_FALSE(x.evidence_note.empty()) << label;
+      }
+    }
+  }
+  auto big_beta = r;
+  big_beta.options.momentum = 1.5;  // beta < 1 broken: 864 + 768 beta > 1632
+  EXPECT_GT(summarize(step(big_beta, c, "error accumulated Y: step last")).violations, 0);
+  auto bad = c;
+  bad.kappa_F = 0.5 * c.kappa_F;  // kappa_F below G/mu_F: eq tmp1's coefficient step fails
+  EXPECT_GT(summarize(step(r, bad, "eq tmp1: step coefficient")).violations, 0);
+  bad.kappa_F = 2 * c.kappa_F;  // above it: Lemma 6a's b-coefficient exceeds 4 G^2 eta^2/(mu_F^2 (1-rho^2)^3)
+  EXPECT_GT(summarize(step(r, bad, "accumulatedErrorX: step lemma6a constants")).violations, 0);
+  bad = c;
+  bad.rho = 1.0;  // 1/(1-rho^2) undefined: not applicable, never a verdict
+  for (const auto& label : accumulated_error_step_labels())
+    for (const auto& x : step(r, bad, label)) EXPECT_EQ(x.verdict, Verdict::NotApplicable) << label;
+}
+
 }  // namespace
 }  // namespace mdnpg::proofs_checks
 

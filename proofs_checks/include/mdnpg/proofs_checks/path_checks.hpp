@@ -29,11 +29,15 @@ std::vector<CheckResult> check_y2(const RunInstance& r, const PaperConstants& c)
 /// The proof of Lemma `lemma tracking` step by step (src/lemma_tracking_steps.cpp): one result per
 /// printed step (and t), labelled "eq Y1: step ...", "eq Y2: step ...", "diff theta: step ...",
 /// and the steps on constants "eq Y3: step rho < 1", "Error Y: step algebra", "Error Y: step
-/// coefficient" (Condition evidence); `eq Y1`, `eq Y2`, `diff theta`, `eq Y3`, `Error Y` are the
-/// composed statements.
+/// coefficient" (Structural: they check the printed arithmetic); `eq Y1`, `eq Y2`, `diff theta`, `eq Y3`, `Error Y` are
+/// the composed statements.
 std::vector<CheckResult> check_tracking_steps(const RunInstance& r, const PaperConstants& c);
 /// The step labels, in the proof's order.
 std::vector<ProofStep> tracking_step_labels();
+/// The steps on constants of the proofs of Lemmas `accumulated Error Y` and `accumulatedErrorX`
+/// (src/accumulated_error_steps.cpp), one Condition result per step (and eta) and run.
+std::vector<CheckResult> check_accumulated_error_steps(const RunInstance& r, const PaperConstants& c);
+std::vector<std::string> accumulated_error_step_labels();
 /// Why a tracking step cannot fail (it is then Structural evidence), "" for the others.
 std::string tracking_step_structural(const std::string& label);
 
