@@ -407,6 +407,23 @@ TEST(GraphEngines, SparseTorusAtTenThousandAgentsMatchesTheClosedForm) {
   EXPECT_GE(s.rho_upper, want - 4 * kU);
 }
 
+// The certified upper bound in O(nnz) (spectral.cpp rho_upper_bound) on W = J/8, the complete
+// graph of 8 with uniform weights 1/8 (exact in binary): B = W - J/n = 0 entry by entry, so
+// sqrt(||B||_1 ||B||_inf) = 0 exactly (every entry of W is stored: no implicit -1/n). A wrong
+// count of the stored entries (mutation 41de07c6) adds implicit -1/n entries and gives 1. On the
+// ring of 5 (weights 1/3): each row of |B| sums to 3 (1/3 - 1/5) + 2/5 = 4/5, so the bound is 4/5
+// up to its (n + 2) u rounding-up.
+TEST(GraphEngines, TheNormBoundIsExactWhereItCanBe) {
+  const SpectralReport j = spectral_analysis(mixing_matrix(complete_graph(8), WeightScheme::Uniform),
+                                             {.engine = Engine::Sparse, .compute_extras = false});
+  EXPECT_EQ(j.rho_upper, 0.0);
+  const SpectralReport r = spectral_analysis(mixing_matrix(ring_graph(5), WeightScheme::Uniform),
+                                             {.engine = Engine::Sparse, .compute_extras = false});
+  // 0.8 and its rounding: the O(n)-term sums (n u) and the rounding-up (n + 2) u, n = 5.
+  EXPECT_NEAR(r.rho_upper, 0.8, 0.8 * 16 * kU);
+  EXPECT_GE(r.rho_upper, 1.0 / 3 + 2.0 / 3 * std::cos(2 * kPi / 5));  // it bounds rho
+}
+
 TEST(GraphEngines, UnconvergedLanczosStillReportsItsValueResidualAndBracket) {
   // Ring of 2000: 1 - rho ~ 6.6e-6 sits in a cluster; two restarts cannot converge.
   const SparseMatrix W = mixing_matrix(ring_graph(2000), WeightScheme::Uniform);
