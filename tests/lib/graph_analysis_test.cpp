@@ -70,6 +70,17 @@ TEST(GraphStructure, NonnegativeFlag) {
   EXPECT_NEAR(s.min_entry, -1.0 / 3.0, tol::dense_spectral(5, std::sqrt(20.0)) + 4 * kU);
 }
 
+// The reported largest row-sum error is the largest (mutation 25161833 kept the smallest, 0):
+// the ring of 4 with one row off by 3e-3 (a weight 1/3 -> 1/3 + 3e-3).
+TEST(GraphStructure, MaxRowSumErrorIsTheLargestRowsError) {
+  SparseMatrix W = mixing_matrix(ring_graph(4), WeightScheme::Uniform);
+  EXPECT_LE(check_structure(W).max_row_sum_error, 4 * kU);  // 1/3 + 1/3 + 1/3: a few ulps
+  W.coeffRef(2, 2) += 3e-3;
+  const StructureReport s = check_structure(W);
+  EXPECT_NEAR(s.max_row_sum_error, 3e-3, 8 * kU);
+  EXPECT_FALSE(s.row_stochastic);
+}
+
 TEST(GraphStructure, RowColumnAndDoublyStochasticFlags) {
   const SparseMatrix U = mixing_matrix(star_graph(5), WeightScheme::Uniform);
   const StructureReport u = check_structure(U);

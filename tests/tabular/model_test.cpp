@@ -210,6 +210,9 @@ TEST(CassandraTest, ErrorsNameTheLine) {
   expect_line("discount: 1\nvalues: cost\nstates: count\nstates: 1\nactions: 1\nstart: 1\n", "line 4", "declared once");
   expect_line("discount: 0.9\nstates: 2\nactions: 1\nactions: 2\n", "line 4", "declared once");
   expect_line("discount: 0.9\nstates: a b a\nactions: 1\n", "line 2", "distinct names");
+  // "start:" as the last token: the value is read at the last token, never past the end
+  // (mutation 3099d2ce read t_[size]; ASan sees it, and the message names the last line).
+  expect_line("discount: 0.9\nstates: 2\nactions: 1\nstart:", "line 4", "");
   // 1e15 table entries: refused by the memory limit before allocating.
   EXPECT_THROW(parse_cassandra("discount: 0.9\nstates: 100000\nactions: 100000\nT: 0 : 0 : 0 1\n", "big.mdp", 3),
                InvalidInput);
@@ -246,6 +249,32 @@ TEST(MultiAgentTest, CollaborativeTeamValueIsTheMeanOfAgentValues) {
   EXPECT_EQ(cm.joint_action({1, 0}), 2);
   EXPECT_EQ(cm.local_actions(3), (std::vector<int>{1, 1}));
   EXPECT_THROW(CollaborativeModel(joint, {2, 3}, r), InvalidInput);  // 2 x 3 != 4 joint actions
+  // An agent with one action is an agent (A_j >= 1, mutation cf275a11 refused A_j = 1).
+  const CollaborativeModel one(joint, {1, 4}, r);
+  EXPECT_EQ(one.num_agents(), 2);
+  EXPECT_EQ(one.parametrization()->num_params(), 2 * (1 + 4));
+  EXPECT_THROW(CollaborativeModel(joint, {0, 4}, r), InvalidInput);
+}
+
+TEST(ModelTest, IntegerFieldsAcceptFloatsUpTo9e15) {
+  // An integer written as a float is read exactly up to 9e15 (below 2^53): num_states = 9e15 passes
+  // the integer reading and is refused by the size check (mutation b4014dd7 refused it as "an
+  // integer"); 9.1e15 is not an integer this reader accepts.
+  const auto constraint_of = [](const std::string& text) {
+    try {
+      parse_mdp_json(text, "big.json");
+    } catch (const InvalidInput& e) {
+      return e.constraint();
+    }
+    return std::string("accepted");
+  };
+  std::string t = model_json();
+  t.replace(t.find("\"num_states\":2"), 14, "\"num_states\":9e15");
+  EXPECT_NE(constraint_of(t), "an integer") << constraint_of(t);
+  EXPECT_NE(constraint_of(t), "accepted");
+  std::string u = model_json();
+  u.replace(u.find("\"num_states\":2"), 14, "\"num_states\":9.1e15");
+  EXPECT_EQ(constraint_of(u), "an integer");
 }
 TEST(ModelTest, RejectsInvalidJson) {
   try {

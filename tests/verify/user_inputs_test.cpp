@@ -156,6 +156,14 @@ TEST(CollaborativeModel, ReadsJointDynamicsAndAgentRewards) {
   };
   refused("\"action_sizes\": [2, 3]", "\"action_sizes\": [2, 2]", {"coop.json", "transitions"});
   refused("\"action_sizes\": [2, 3]", "\"action_sizes\": [2, 0]", {"action_sizes", "[1]", "1 <= A_j"});
+  {  // an agent with one action (A_j = 1) is accepted (mutation b01016be refused it)
+    std::string t = text;
+    const std::string from = "\"action_sizes\": [2, 3]";
+    t.replace(t.find(from), from.size(), "\"action_sizes\": [1, 6]");
+    const auto one = tabular::parse_collaborative_json(t, "coop.json");
+    EXPECT_EQ(one.num_agents(), 2);
+    EXPECT_EQ(one.parametrization()->num_params(), 7);
+  }
   refused("mdnpg-collaborative-1", "mdnpg-collaborative-2", {"format"});
   refused(", [[0, -0.2, -0.4, -0.6, -0.8, -1]]]", "]", {"agent_rewards", "one reward table per agent (2)"});
   refused("[[0, -0.2, -0.4, -0.6, -0.8, -1]]", "[[0, -0.2, -0.4]]", {"coop.json agent_rewards[1]", "rewards"});
