@@ -146,12 +146,11 @@ std::vector<CheckResult> check_accumulated_error_steps(const RunInstance& r, con
        wb + ", eta = " + format_general(eta));
     le("accumulatedErrorX: step 5", "the same at the run's eta", five(eta), 1.0, wb + ", eta = " + format_general(eta));
   } else {
-    for (const char* l : {"accumulatedErrorX: step 1/2", "accumulatedErrorX: step 5"})
-      out.push_back(
-          not_applicable(l, "the same at the run's eta", CheckKind::Arithmetic,
-                         wb + ", eta = " + format_general(eta) + ": above the bound, where the step is not claimed",
-                         std::string(l) == "accumulatedErrorX: step 1/2" ? half(eta) : five(eta),
-                         std::string(l) == "accumulatedErrorX: step 1/2" ? 0.5 : 1.0));
+    const std::string why = wb + ", eta = " + format_general(eta) + ": above the bound, where the step is not claimed";
+    out.push_back(not_applicable("accumulatedErrorX: step 1/2", "the same at the run's eta", CheckKind::Arithmetic, why,
+                                 half(eta), 0.5));
+    out.push_back(not_applicable("accumulatedErrorX: step 5", "the same at the run's eta", CheckKind::Arithmetic, why,
+                                 five(eta), 1.0));
   }
   return out;
 }

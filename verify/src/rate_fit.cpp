@@ -33,25 +33,20 @@ LineFit fit_loglog(const std::vector<double>& x, const std::vector<double>& y) {
   return {b, my - b * mx};
 }
 
-SlopeEstimate estimate_slope(const std::vector<std::pair<std::vector<double>, std::vector<double>>>& per_seed,
-                             double confidence) {
+SlopeEstimate interval_over_seeds(std::vector<double> per_seed_slopes, double confidence) {
   SlopeEstimate e;
-  e.seeds = static_cast<int>(per_seed.size());
-  if (per_seed.empty()) throw std::invalid_argument("estimate_slope: no seeds");
-  double ms = 0, mi = 0;
-  for (const auto& [x, y] : per_seed) {
-    const auto f = fit_loglog(x, y);
-    e.per_seed_slopes.push_back(f.slope);
-    ms += f.slope;
-    mi += f.intercept;
-  }
-  const double S = static_cast<double>(per_seed.size());
-  e.slope = ms / S;
-  e.intercept = mi / S;
-  if (per_seed.size() < 2) {
-    e.ci_low = e.ci_high = std::numeric_limits<double>::quiet_NaN();
+  e.seeds = static_cast<int>(per_seed_slopes.size());
+  e.per_seed_slopes = std::move(per_seed_slopes);
+  e.ci_low = e.ci_high = std::numeric_limits<double>::quiet_NaN();
+  if (e.per_seed_slopes.empty()) {
+    e.slope = std::numeric_limits<double>::quiet_NaN();
     return e;
   }
+  double ms = 0;
+  for (double b : e.per_seed_slopes) ms += b;
+  const double S = static_cast<double>(e.seeds);
+  e.slope = ms / S;
+  if (e.seeds < 2) return e;
   double var = 0;
   for (double b : e.per_seed_slopes) var += (b - e.slope) * (b - e.slope);
   var /= S - 1;
@@ -61,6 +56,21 @@ SlopeEstimate estimate_slope(const std::vector<std::pair<std::vector<double>, st
   const double half = q * std::sqrt(var / S);
   e.ci_low = e.slope - half;
   e.ci_high = e.slope + half;
+  return e;
+}
+
+SlopeEstimate estimate_slope(const std::vector<std::pair<std::vector<double>, std::vector<double>>>& per_seed,
+                             double confidence) {
+  if (per_seed.empty()) throw std::invalid_argument("estimate_slope: no seeds");
+  std::vector<double> slopes;
+  double mi = 0;
+  for (const auto& [x, y] : per_seed) {
+    const auto f = fit_loglog(x, y);
+    slopes.push_back(f.slope);
+    mi += f.intercept;
+  }
+  SlopeEstimate e = interval_over_seeds(std::move(slopes), confidence);
+  e.intercept = mi / static_cast<double>(per_seed.size());
   return e;
 }
 

@@ -181,9 +181,8 @@ reports::RateDocument rate_document(const RateStudyOptions& o, const RateStudyRe
     x.iterations = o.iterations;
     for (const auto& f : v.fits)
       x.fits.push_back({f.name, f.expected_exponent, f.estimate.slope, f.estimate.ci_low, f.estimate.ci_high,
-                        f.estimate.per_seed_slopes, f.top_decade.seeds > 0 ? f.top_decade.slope : NAN,
-                        f.top_decade.seeds > 0 ? f.top_decade.ci_low : NAN,
-                        f.top_decade.seeds > 0 ? f.top_decade.ci_high : NAN, f.verdict, f.seeds_needed, f.measured});
+                        f.estimate.per_seed_slopes, f.top_decade.slope, f.top_decade.ci_low, f.top_decade.ci_high,
+                        f.verdict, f.seeds_needed, f.measured});
     x.difference = v.difference.slope;
     x.difference_ci_low = v.difference.ci_low;
     x.difference_ci_high = v.difference.ci_high;

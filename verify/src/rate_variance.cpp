@@ -1,6 +1,5 @@
 // The variance-dominated instance of the rate study (rate_controls.hpp): MDNPG with and without
 // variance reduction, and decentralized PG, on the entropy-regularized objective of identical tasks.
-#include <boost/math/distributions/students_t.hpp>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -106,7 +105,7 @@ VarianceStudyResult run_variance_study(const RateStudyOptions& o, const Variance
     for (const auto& row : f.measured)
       for (double y : row) fittable = fittable && std::isfinite(y) && y > 0;
     if (!fittable) {  // a run stopped at a non-finite quantity: no fit, and the summary says so
-      f.estimate.slope = f.estimate.ci_low = f.estimate.ci_high = std::numeric_limits<double>::quiet_NaN();
+      f.estimate = f.top_decade = interval_over_seeds({});  // NaN slope and interval
       f.verdict = "undetermined (a run diverged)";
       out.fits.push_back(std::move(f));
       continue;
@@ -120,33 +119,19 @@ VarianceStudyResult run_variance_study(const RateStudyOptions& o, const Variance
           x.erase(x.begin() + static_cast<std::ptrdiff_t>(t));
           y.erase(y.begin() + static_cast<std::ptrdiff_t>(t));
         }
-    if (!top.empty() && top.front().first.size() >= 2) f.top_decade = estimate_slope(top);
+    f.top_decade = !top.empty() && top.front().first.size() >= 2 ? estimate_slope(top) : interval_over_seeds({});
     f.verdict = a == 0 ? slope_verdict(f.estimate) : kNoVerdict;
     const double sd = f.estimate.per_seed_sd;
     f.seeds_needed = std::isfinite(sd) ? seeds_to_separate(sd) : 0;
     out.fits.push_back(std::move(f));
   }
   // The paired difference of slopes, seed by seed (common random numbers across the algorithms).
-  auto& d = out.difference;
   const auto& b0 = out.fits[0].estimate.per_seed_slopes;
   const auto& b1 = out.fits[1].estimate.per_seed_slopes;
-  d.seeds = static_cast<int>(std::min(b0.size(), b1.size()));
-  double mean = 0;
-  for (std::size_t s = 0; s < static_cast<std::size_t>(d.seeds); ++s) d.per_seed_slopes.push_back(b1[s] - b0[s]);
-  for (double x : d.per_seed_slopes) mean += x / static_cast<double>(d.seeds);
-  if (d.seeds == 0) mean = std::numeric_limits<double>::quiet_NaN();
-  d.slope = mean;
-  d.ci_low = d.ci_high = std::numeric_limits<double>::quiet_NaN();
-  if (d.seeds >= 2) {
-    double ss = 0;
-    for (double x : d.per_seed_slopes) ss += (x - mean) * (x - mean);
-    d.per_seed_sd = std::sqrt(ss / (d.seeds - 1));
-    const boost::math::students_t dist(d.seeds - 1);
-    const double half =
-        boost::math::quantile(boost::math::complement(dist, 0.025)) * d.per_seed_sd / std::sqrt(d.seeds);
-    d.ci_low = mean - half;
-    d.ci_high = mean + half;
-  }
+  std::vector<double> diff;
+  for (std::size_t s = 0; s < std::min(b0.size(), b1.size()); ++s) diff.push_back(b1[s] - b0[s]);
+  out.difference = interval_over_seeds(std::move(diff));
+  const auto& d = out.difference;
   out.separate = std::isfinite(d.ci_low) && d.ci_low > 0;
   const auto& f0 = out.fits[0].estimate;
   const auto& f1 = out.fits[1].estimate;

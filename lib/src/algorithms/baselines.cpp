@@ -133,7 +133,11 @@ double policy_entropy(const tabular::PolicyTable<double>& pi, int s) {
 }
 
 std::vector<double> entropy_bonus_gradient(const Trajectory& tau, const SoftmaxPolicy<double>& policy, double gamma) {
-  const auto tab = tabular::policy_table(policy);
+  return entropy_bonus_gradient(tau, policy, tabular::policy_table(policy), gamma);
+}
+
+std::vector<double> entropy_bonus_gradient(const Trajectory& tau, const SoftmaxPolicy<double>& policy,
+                                           const tabular::PolicyTable<double>& tab, double gamma) {
   std::vector<double> g(static_cast<std::size_t>(policy.num_params()), 0.0), score(g.size(), 0.0), buf;
   double E = 0, disc = 1;
   for (std::size_t h = 0; h < tau.actions.size(); ++h) {

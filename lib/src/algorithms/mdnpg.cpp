@@ -84,7 +84,7 @@ class Runner {
       auto tau = draw(i, tab);
       auto on = evaluate_on(tau, p, tab);
       auto g = reinforce_gradient(tau, p, on, m_.gamma(), o_.baseline);
-      add_entropy_term(g, tau, p, 1.0);
+      add_entropy_term(g, tau, p, tab, 1.0);
       if (b == 0) {
         last_tau_[static_cast<std::size_t>(i)] = tau;
         last_on_[static_cast<std::size_t>(i)] = std::move(on);
@@ -120,15 +120,17 @@ class Runner {
                                o_.baseline, o_.momentum, o_.importance, &omega);
     // The estimator is linear in g: with g_lambda = g + lambda g_G, v^{t+1} = (the estimate of V above)
     // + lambda (g_G(tau|theta^{t+1}) - (1-beta) omega g_G(tau|theta^t)), omega as used (after clipping).
-    add_entropy_term(v, tau, p_new, 1.0);
-    add_entropy_term(v, tau, p_old, -(1.0 - o_.momentum) * omega);
+    add_entropy_term(v, tau, p_new, table, 1.0);
+    add_entropy_term(v, tau, p_old, old_table, -(1.0 - o_.momentum) * omega);
     return v;
   }
 
-  /// g += c lambda g_G(tau | p) (baselines.hpp entropy_bonus_gradient); nothing when lambda = 0.
-  void add_entropy_term(std::vector<double>& g, const Trajectory& tau, const SoftmaxPolicy<double>& p, double c) const {
+  /// g += c lambda g_G(tau | p) (baselines.hpp entropy_bonus_gradient), from p's table `tab`
+  /// (the one the loop already holds); nothing when lambda = 0.
+  void add_entropy_term(std::vector<double>& g, const Trajectory& tau, const SoftmaxPolicy<double>& p,
+                        const tabular::PolicyTable<double>& tab, double c) const {
     if (o_.entropy_weight == 0.0) return;
-    const auto ge = entropy_bonus_gradient(tau, p, m_.gamma());
+    const auto ge = entropy_bonus_gradient(tau, p, tab, m_.gamma());
     for (std::size_t k = 0; k < g.size(); ++k) g[k] += c * o_.entropy_weight * ge[k];
   }
 

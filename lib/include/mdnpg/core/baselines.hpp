@@ -55,6 +55,10 @@ double policy_entropy(const tabular::PolicyTable<double>& pi, int s);
 /// g_G(tau) above (length d): the sampled gradient of G(theta) = E[sum_h gamma^h Ent(s^h)].
 std::vector<double> entropy_bonus_gradient(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy,
                                            double gamma);
+/// The same with the policy's table given (tabular::policy_table(policy), e.g. the one tau was
+/// drawn from): no second table per call.
+std::vector<double> entropy_bonus_gradient(const Trajectory& tau, const tabular::SoftmaxPolicy<double>& policy,
+                                           const tabular::PolicyTable<double>& tab, double gamma);
 
 /// g(tau) = reinforce_gradient(tau, policy, gamma, baseline) + lambda g_G(tau): unbiased for
 /// grad J_lambda for any constant baseline.

@@ -136,7 +136,7 @@ struct VarianceFit {
   std::vector<int> iterations;
   std::vector<std::vector<double>> measured;  ///< [seed][T index]
   SlopeEstimate estimate;
-  /// The same fit on the grid's top decade only (T >= T_max/10; needs two such T, else seeds = 0):
+  /// The same fit on the grid's top decade only (T >= T_max/10; needs two such T, else NaN, seeds = 0):
   /// the local slope, once the pre-asymptotic small T are left out.
   SlopeEstimate top_decade;
   std::string verdict;  ///< slope_verdict for mdnpg; kNoVerdict otherwise

@@ -38,6 +38,10 @@ struct SlopeEstimate {
   std::vector<double> per_seed_slopes;
   double per_seed_sd = std::numeric_limits<double>::quiet_NaN();  ///< sample sd of per_seed_slopes (NaN when S < 2)
 };
+/// The mean of per-seed slopes (or of any per-seed statistic, e.g. a paired difference of two
+/// slopes) with the Student-t interval over seeds above: slope, ci_low, ci_high, seeds,
+/// per_seed_slopes and per_seed_sd (the intercept is 0). No seeds: NaN; one seed: no interval.
+SlopeEstimate interval_over_seeds(std::vector<double> per_seed_slopes, double confidence = 0.95);
 /// per_seed[s] = (x, y) points of seed s (the same design in every seed).
 SlopeEstimate estimate_slope(const std::vector<std::pair<std::vector<double>, std::vector<double>>>& per_seed,
                              double confidence = 0.95);
