@@ -66,6 +66,114 @@ std::vector<CheckResult> check_corollary_bound(const TheoremConstants& k, const 
   return out;
 }
 
+std::vector<ProofStep> corollary_step_labels() {
+  const std::string p = "proof of Corollary corollary, ";
+  return {
+      {"corollary: step 1", p + "8 Delta G^2/(eta T mu_F) = 8 Delta kappa_F^3 sqrt(L^2 + Phi)/(nT)^{2/3}", true},
+      {"corollary: step 2", p + "76 nubar^2 kappa_F^2/(n beta T B) <= 76 nubar^2 kappa_F^2/(nT)^{2/3}", false},
+      {"corollary: step 3", p + "152 beta nubar^2 kappa_F^2/n = 152 nubar^2 kappa_F^2/(nT)^{2/3}", true},
+      {"corollary: step 4",
+       p + "44 rho^2 nubar^2 kappa_F^2/(B T (1-rho^2)) <= 44 rho^2 nubar^2 kappa_F^2 n^{2/3}/((1-rho^2)^2 T^{4/3})",
+       false},
+      {"corollary: step 5",
+       p + "352 beta^2 nubar^2 kappa_F^2/(1-rho^2)^2 <= 352 nubar^2 kappa_F^2 n^{2/3}/((1-rho^2)^2 T^{4/3})", false},
+      {"corollary: step 6",
+       p + "352 beta nubar^2 kappa_F^2/(B T (1-rho^2)^2) <= 352 nubar^2 kappa_F^2 n/((1-rho^2)^2 T^2)", false},
+      {"corollary: step 7", p + "704 nubar^2 kappa_F^2 beta^3/(1-rho^2)^2 = 704 nubar^2 kappa_F^2 n/((1-rho^2)^2 T^2)",
+       true},
+      {"corollary: step collect",
+       p + "the right-hand sides and the eighth term, collected, <= the Corollary's bound (76 + 152 = 228, "
+           "44 rho^2 + 352 <= 396, 352 + 704 = 1056)",
+       false},
+      {"corollary: chain", p + "the Theorem's eight terms at the proof's choices <= the Corollary's bound", false}};
+}
+
+namespace {
+/// Why each step of the Corollary's proof holds for every input with rho < 1 and B the printed
+/// ceiling: they check the printed algebra, so a wrong exponent or number fails them.
+std::string corollary_step_why(std::size_t k) {
+  static const char* why[] = {
+      "an identity in (Delta, G, mu_F, n, T) given the proof's eta and kappa_F = G/mu_F",
+      "B >= T^{1/3}/n^{2/3} (the ceiling): holds for every T, n; fails only without the ceiling's lower bound",
+      "beta = n^{1/3}/T^{2/3}: an identity",
+      "B >= T^{1/3}/n^{2/3} and 1/(1-rho^2) <= 1/(1-rho^2)^2: holds for every rho < 1 (tight at rho = 0 with B "
+      "exact)",
+      "beta^2 = n^{2/3}/T^{4/3}: an identity printed as <=",
+      "B >= T^{1/3}/n^{2/3}: holds for every T, n",
+      "beta^3 = n/T^2: an identity",
+      "44 rho^2 + 352 <= 396 for rho <= 1; the other coefficients are sums of the printed numbers",
+      "the composition of steps 1 to collect: holds whenever they do"};
+  return why[k];
+}
+}  // namespace
+
+CorollaryChoice corollary_proof_choice(const TheoremConstants& k, double T) {
+  // The proof's eta has sqrt(L^2 + Phi) (the statement's has sqrt(L^2 + Phi^2): that difference
+  // is `corollary (first term with Phi^2)`'s, not a second finding); beta and B as printed.
+  auto ch = corollary_choice(k, T);
+  ch.eta = k.mu_F * std::pow(k.n, 2.0 / 3) / (k.kappa_F * std::sqrt(k.L * k.L + std::sqrt(k.Phi2)) * std::cbrt(T));
+  return ch;
+}
+
+std::vector<CheckResult> check_corollary_proof_steps_at(const TheoremConstants& k, const std::string& witness, double T,
+                                                        const CorollaryChoice& ch) {
+  std::vector<CheckResult> out;
+  const auto labels = corollary_step_labels();
+  const double g = 1 - k.rho * k.rho, n = k.n, r2 = k.rho * k.rho, k2 = k.kappa_F * k.kappa_F, nu = k.nubar2;
+  const double root = std::sqrt(k.L * k.L + std::sqrt(k.Phi2));  // sqrt(L^2 + Phi), as the proof prints it
+  const double nT23 = std::pow(n * T, 2.0 / 3), n23T43 = std::pow(n, 2.0 / 3) / std::pow(T, 4.0 / 3);
+  const std::string w = witness + "; " + k.form + " constants, T = " + format_value(T) +
+                        ", eta = " + format_value(ch.eta) + ", beta = " + format_value(ch.beta) +
+                        ", B = " + format_value(ch.B) + ", rho = " + format_value(k.rho);
+  const auto terms = k.bound_terms(ch.eta, ch.beta, ch.B, T);
+  // The right-hand sides as printed.
+  const double rhs[7] = {8 * k.delta * k2 * k.kappa_F * root / nT23,
+                         76 * nu * k2 / nT23,
+                         152 * nu * k2 / nT23,
+                         44 * r2 * nu * k2 / (g * g) * n23T43,
+                         352 * nu * k2 / (g * g) * n23T43,
+                         352 * nu * k2 / (g * g) * n / (T * T),
+                         704 * nu * k2 / (g * g) * n / (T * T)};
+  // Each side is a product of at most 12 rounded factors (pow, cbrt and sqrt within an ulp): m = 24.
+  for (std::size_t i = 0; i < 7; ++i) {
+    const double tol = rounding_tolerance(24, std::max(std::abs(terms[i]), std::abs(rhs[i])));
+    auto r = labels[i].identity ? check_identity(labels[i].label, labels[i].reference, terms[i], rhs[i], tol, w)
+                                : check_le(labels[i].label, labels[i].reference, terms[i], rhs[i], tol, w);
+    r.kind = labels[i].identity ? CheckKind::Identity : CheckKind::Arithmetic;
+    out.push_back(as_structural(std::move(r), corollary_step_why(i)));
+  }
+  double collected = terms[7];
+  for (double x : rhs) collected += x;
+  const double corollary = corollary_bound_as_printed(k, T);
+  // Sums of 8 terms of the sizes above: m = 8 * 24 + 8.
+  const double tol = rounding_tolerance(8 * 24 + 8, std::max(std::abs(collected), std::abs(corollary)));
+  for (std::size_t i : {7, 8}) {
+    auto r = check_le(labels[i].label, labels[i].reference, i == 7 ? collected : k.bound(ch.eta, ch.beta, ch.B, T),
+                      corollary, tol, w);
+    r.kind = CheckKind::Arithmetic;
+    out.push_back(as_structural(std::move(r), corollary_step_why(i)));
+  }
+  return out;
+}
+
+std::vector<CheckResult> check_corollary_proof_steps(const TheoremConstants& k, const std::string& witness) {
+  std::vector<CheckResult> out;
+  if (!(1 - k.rho * k.rho > 0) || !(k.mu_F > 0) || !std::isfinite(k.Phi2)) {
+    for (const auto& s : corollary_step_labels())
+      out.push_back(not_applicable(s.label, s.reference, CheckKind::Arithmetic,
+                                   witness + " (" + k.form + " constants: rho = " + format_value(k.rho) +
+                                       ", Phi^2 = " + format_value(k.Phi2) + ")"));
+    return out;
+  }
+  for (double f : kThresholdFactors) {
+    const double T = f * k.corollary_T_min;
+    for (auto& r : check_corollary_proof_steps_at(k, witness + " (threshold x " + format_value(f) + ")", T,
+                                                  corollary_proof_choice(k, T)))
+      out.push_back(std::move(r));
+  }
+  return out;
+}
+
 std::vector<CheckResult> check_steady_state_decreases_in_n(const std::string& family, double (*rho_of_n)(int),
                                                            int n_max, double nubar2, double kappa_F) {
   // Remark after the Theorem: the T-independent terms, at one beta < 1/n_max for every n.

@@ -23,15 +23,12 @@
 #include "mdnpg/tabular/tolerance.hpp"
 
 namespace mdnpg::proofs_checks {
-namespace {
 
 int local_action(int joint, const std::vector<int>& sizes, std::size_t j) {
   int div = 1;
   for (std::size_t k = j + 1; k < sizes.size(); ++k) div *= sizes[k];
   return (joint / div) % sizes[j];
 }
-
-}  // namespace
 
 ModelPoint coupled_joint_softmax(const tabular::TabularMdp& joint, const std::vector<int>& action_sizes,
                                  const std::vector<double>& per_agent_theta, double c) {

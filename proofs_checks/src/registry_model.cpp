@@ -26,19 +26,20 @@ std::vector<ModelPoint> all_points(const SuiteContext& ctx) {
 
 /// A tiny collaborative model (cooperative navigation on a 1x2 grid, 2 agents, H = 2: 4 joint
 /// states, 25 joint actions, 40000 trajectories) with its product policy at a random theta.
-ModelPoint tiny_coop(std::uint64_t seed) {
+ModelPoint tiny_coop(std::uint64_t seed, int horizon = 2) {
   tabular::CoopNavOptions c;
   c.rows = 1;
   c.cols = 2;
   c.num_agents = 2;
-  c.horizon = 2;
+  c.horizon = horizon;
   c.seed = derive_seed(seed, 7700);
   const auto cm = tabular::cooperative_navigation(c);
   Rng rng(derive_seed(seed, 7701));
   std::vector<double> th(static_cast<std::size_t>(cm.parametrization()->num_params()));
   for (auto& x : th) x = rng.normal();
   return {cm.agent(0), cm.parametrization(), th,
-          "tiny coop-nav(1x2, n=2, H=2, seed=" + std::to_string(c.seed) + ") agent 0, product policy, theta ~ N(0,I)"};
+          "tiny coop-nav(1x2, n=2, H=" + std::to_string(horizon) + ", seed=" + std::to_string(c.seed) +
+              ") agent 0, product policy, theta ~ N(0,I)"};
 }
 
 /// The paper-size cooperative navigation (n = 5 agents, 3x3 grid, H = 20, random starts, per-pair
@@ -58,7 +59,7 @@ using detail::append;
 }  // namespace
 
 std::vector<Statement> model_statements() {
-  return {
+  std::vector<Statement> group = {
       {"eq: grad1", "Section 2.1.2, eq. grad1: grad V = E[grad log p(tau) R(tau)]", CheckKind::Identity,
        [](const SuiteContext& ctx) { return check_grad2(all_points(ctx), {0.0}, reinforce_estimator(), "eq: grad1"); }},
       {"eq: grad2", "Section 2.1.2, eq. grad2: E[g_i] = grad V_i for any constant baseline", CheckKind::Identity,
@@ -137,6 +138,22 @@ std::vector<Statement> model_statements() {
          return all;
        }},
   };
+  // The proof of Lemma lemma: FIM step by step (lemma_fim_steps.cpp), on the tiny cooperative
+  // navigation at H = 2 (where the printed exchange of derivative and integral does not follow)
+  // and at H = 1 (where it does).
+  for (const auto& step : lemma_fim_step_labels()) {
+    const std::string label = step.label;
+    group.push_back({label, step.reference, CheckKind::Identity, [label](const SuiteContext& ctx) {
+                       std::vector<CheckResult> mine;
+                       for (int horizon : {2, 1}) {
+                         const auto p = tiny_coop(ctx.seed, horizon);
+                         for (auto& x : check_lemma_fim_steps(p, p.param->agent_blocks(), p.param->action_sizes()))
+                           if (x.label == label) mine.push_back(std::move(x));
+                       }
+                       return mine;
+                     }});
+  }
+  return group;
 }
 
 }  // namespace mdnpg::proofs_checks

@@ -50,6 +50,20 @@ std::vector<Statement> proof_step_statements() {
                        });
                      }});
   }
+  // The Corollary's proof (corollary.cpp check_corollary_proof_steps): Structural, with reasons.
+  for (const auto& step : corollary_step_labels()) {
+    const std::string label = step.label;
+    group.push_back({label, step.reference, step.identity ? CheckKind::Identity : CheckKind::Arithmetic,
+                     [label](const SuiteContext& ctx) {
+                       return per_run(ctx, [&label](const RunInstance& r, const PaperConstants& c) {
+                         std::vector<CheckResult> mine;
+                         for (auto& x : check_corollary_proof_steps(
+                                  theorem_constants(c, r, delta_upper_bound(r), false), r.description))
+                           if (x.label == label) mine.push_back(std::move(x));
+                         return mine;
+                       });
+                     }});
+  }
   return group;
 }
 }  // namespace

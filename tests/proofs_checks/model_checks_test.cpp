@@ -266,6 +266,58 @@ TEST(ModelChecksTest, LemmaFimBlockDiagonalForTheProductPolicyOnly) {
   EXPECT_EQ(summarize(check_lemma_fim(q0, p.param->agent_blocks(), cm.action_sizes())).violations, 0);
 }
 
+// The proof of Lemma lemma: FIM step by step. On the product policy every printed step holds
+// except the exchange of derivative and integral (line 8 to line 9), which fails pointwise at
+// H = 2 (p(tau^{-h}) depends on theta through the other steps) and holds at H = 1; the chain's
+// conclusion (off-diagonal blocks = 0) holds. A coupled (non-product) joint softmax breaks the
+// product, score and derivative steps and the chain, each a negative control.
+TEST(ModelChecksTest, LemmaFimProofStepsOneDoesNotFollowAtTwoStepsAndTheCoupledSoftmaxBreaksTheRest) {
+  const auto cm = tiny_coop_model();
+  const auto p = tiny_coop_point(cm);
+  const auto steps = check_lemma_fim_steps(p, p.param->agent_blocks(), p.param->action_sizes());
+  const auto labels = lemma_fim_step_labels();
+  ASSERT_EQ(steps.size(), labels.size());
+  auto by_label = [](const std::vector<CheckResult>& rs, const std::string& l) {
+    for (const auto& r : rs)
+      if (r.label == l) return r;
+    ADD_FAILURE() << "no result " << l;
+    return CheckResult{};
+  };
+  for (const auto& l : labels) {
+    const auto r = by_label(steps, l.label);
+    if (l.label == "lemma: FIM: step exchange") {
+      EXPECT_EQ(r.verdict, Verdict::Fails) << r.witness;
+      // The gap is O(p(tau)), not rounding: p(tau) (S_u S_w - psi_u(h) psi_w(h)) against a tolerance of u p.
+      EXPECT_GT(std::abs(r.lhs - r.rhs), 1e6 * r.tolerance) << r.witness;
+    } else {
+      EXPECT_NE(r.verdict, Verdict::Fails) << l.label << ": " << r.witness;
+    }
+    EXPECT_EQ(r.evidence, l.label == "lemma: FIM: step factor" ? Evidence::Structural : Evidence::Independent)
+        << l.label;
+  }
+  // At H = 1 there is no other step for p(tau^{-h}) to depend on: the exchange holds.
+  tabular::CoopNavOptions c;
+  c.rows = 1;
+  c.cols = 2;
+  c.num_agents = 2;
+  c.horizon = 1;
+  c.seed = kSeed;
+  const auto cm1 = tabular::cooperative_navigation(c);
+  const ModelPoint p1{cm1.agent(0), cm1.parametrization(), p.theta, "tiny coop, H = 1"};
+  const auto one = check_lemma_fim_steps(p1, p1.param->agent_blocks(), p1.param->action_sizes());
+  EXPECT_EQ(summarize(one).violations, 0) << summarize(one).worst.witness;
+  // Negative control: the coupled softmax (c = 1.5) is not a product of the agents' softmaxes.
+  const auto q = coupled_joint_softmax(cm.agent(0), cm.action_sizes(), p.theta, 1.5);
+  const auto bad = check_lemma_fim_steps(q, p.param->agent_blocks(), cm.action_sizes());
+  for (const char* l : {"lemma: FIM: step product", "lemma: FIM: step score", "lemma: FIM: step derivative",
+                        "lemma: FIM: step blocks", "lemma: FIM: chain"}) {
+    const auto r = by_label(bad, l);
+    EXPECT_EQ(r.verdict, Verdict::Fails) << l;
+    EXPECT_GT(std::abs(r.lhs - r.rhs), 1e-6) << l;  // by O(1), not by rounding
+  }
+  EXPECT_NE(by_label(bad, "lemma: FIM: step factor").verdict, Verdict::Fails);  // true for every policy
+}
+
 TEST(ModelChecksTest, LemmaFimOnTheFactoredPaperSizeModel) {
   // n = 5 agents on a 3x3 grid (the `lemma: FIM` evaluations of the suite): every pair chain's
   // product policy is block diagonal, and the factored Fisher equals the pair chains' folded

@@ -101,6 +101,47 @@ TEST(TheoremChecksTest, CorollaryChoicesViolateTheTheoremsBetaCondition) {
   EXPECT_EQ(ch.B, std::ceil(std::cbrt(0.5 * k.corollary_T_min) / std::pow(4.0, 2.0 / 3)));
 }
 
+// The proof of the Corollary step by step: every step holds at the proof's choices and is
+// Structural; each fails when the premise it uses is broken (B without its ceiling, another beta,
+// the statement's eta, rho > 1).
+TEST(TheoremChecksTest, CorollaryProofStepsFollowAndFailWithoutTheirPremises) {
+  const auto k = simple_constants();
+  const auto res = check_corollary_proof_steps(k, "simple");
+  ASSERT_EQ(res.size(), 4 * corollary_step_labels().size());  // four T from the threshold up
+  for (const auto& r : res) {
+    EXPECT_NE(r.verdict, Verdict::Fails) << r.label << ": " << r.witness;
+    EXPECT_EQ(r.evidence, Evidence::Structural) << r.label;
+    EXPECT_FALSE(r.evidence_note.empty()) << r.label;
+  }
+  const double T = 10 * k.corollary_T_min;
+  const auto ch = corollary_proof_choice(k, T);
+  auto fails = [&](const TheoremConstants& kk, const CorollaryChoice& c, const std::string& label) {
+    for (const auto& r : check_corollary_proof_steps_at(kk, "control", T, c))
+      if (r.label == label) return r.verdict == Verdict::Fails;
+    ADD_FAILURE() << label;
+    return false;
+  };
+  auto half_B = ch;
+  half_B.B = 0.5 * ch.B;  // below T^{1/3}/n^{2/3}: 1/B too large
+  for (const char* l : {"corollary: step 2", "corollary: step 4", "corollary: step 6"})
+    EXPECT_TRUE(fails(k, half_B, l)) << l;
+  auto other_beta = ch;
+  other_beta.beta = 1.01 * ch.beta;
+  for (const char* l : {"corollary: step 3", "corollary: step 5", "corollary: step 7"})
+    EXPECT_TRUE(fails(k, other_beta, l)) << l;
+  // The statement's eta (sqrt(L^2 + Phi^2), Phi = 4): step 1's identity and the chain fail (the
+  // chain is then `corollary`'s own finding).
+  const auto stated = corollary_choice(k, T);
+  EXPECT_TRUE(fails(k, stated, "corollary: step 1"));
+  EXPECT_TRUE(fails(k, stated, "corollary: chain"));
+  EXPECT_FALSE(fails(k, ch, "corollary: chain"));
+  auto big_rho = k;
+  big_rho.rho = 1.05;  // 44 rho^2 + 352 > 396
+  EXPECT_TRUE(fails(big_rho, ch, "corollary: step collect"));
+  big_rho.rho = 1.0;  // 1/(1-rho^2) undefined: not applicable
+  for (const auto& r : check_corollary_proof_steps(big_rho, "rho = 1")) EXPECT_EQ(r.verdict, Verdict::NotApplicable);
+}
+
 TEST(TheoremChecksTest, CorollaryBoundAsPrintedFailsWhenPhiExceedsOne) {
   auto k = simple_constants();  // Phi = 4 > 1: sqrt(L^2 + Phi) < sqrt(L^2 + Phi^2)
   bool printed_fails = false;

@@ -22,6 +22,7 @@
 
 #include "mdnpg/core/sampling.hpp"
 #include "mdnpg/proofs_checks/check_result.hpp"
+#include "mdnpg/proofs_checks/checks.hpp"
 #include "mdnpg/proofs_checks/instance.hpp"
 #include "mdnpg/tabular/enumeration.hpp"
 #include "mdnpg/tabular/exact.hpp"
@@ -173,6 +174,14 @@ std::vector<CheckResult> check_lemma_fim(const ModelPoint& point, const std::vec
 std::vector<CheckResult> check_lemma_fim_factored(const tabular::FactoredModel& model,
                                                   const tabular::FactoredModel& pairs_of,
                                                   const std::vector<double>& theta, const std::string& where);
+/// Agent j's local action a_j in joint action `joint` (row-major, agent 1 most significant; eq. pi1).
+int local_action(int joint, const std::vector<int>& sizes, std::size_t j);
+/// The proof of Lemma `lemma: FIM` as a chain (src/lemma_fim_steps.cpp): one result per printed
+/// step, labelled "lemma: FIM: step ..." and "lemma: FIM: chain", on an enumerable point (the
+/// trajectory steps are NotApplicable above 200000 trajectories).
+std::vector<ProofStep> lemma_fim_step_labels();
+std::vector<CheckResult> check_lemma_fim_steps(const ModelPoint& point, const std::vector<tabular::ParamBlock>& blocks,
+                                               const std::vector<int>& action_sizes);
 /// The negative control of `lemma: FIM`: a joint softmax that is not a product, pi(a|s) ∝
 /// exp(sum_j theta_[j](s, a_j) + c phi(s, a)) with a fixed interaction feature phi (its own last
 /// coordinate, value c), as a log-linear softmax; per-agent coordinates = all but the last.

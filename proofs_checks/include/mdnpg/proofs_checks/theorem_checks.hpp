@@ -11,6 +11,7 @@
 
 #include "mdnpg/proofs_checks/assumption_checks.hpp"
 #include "mdnpg/proofs_checks/check_result.hpp"
+#include "mdnpg/proofs_checks/checks.hpp"
 #include "mdnpg/proofs_checks/instance.hpp"
 #include "mdnpg/proofs_checks/suite.hpp"
 
@@ -137,6 +138,18 @@ std::vector<CheckResult> check_theorem_localised_bound(const Ensemble& base);
 struct ProofStepLabel {
   std::string label, printed;
 };
+/// The proof of Corollary `corollary` (Section "Proof of Corollary corollary") as a chain: its
+/// seven term-by-term steps at the proof's choices (eta with sqrt(L^2 + Phi), as the proof prints
+/// it; beta = n^{1/3}/T^{2/3}; B = ceil(T^{1/3}/n^{2/3})), the collection into the printed bound
+/// and the composed chain (the Theorem's eight terms <= the bound), for T from the Corollary's
+/// threshold up. All Structural (they check printed algebra; the reasons are in the notes).
+std::vector<ProofStep> corollary_step_labels();
+std::vector<CheckResult> check_corollary_proof_steps(const TheoremConstants& k, const std::string& witness);
+/// The proof's choices at T (its eta with sqrt(L^2 + Phi)), and the steps at given choices (a
+/// test passes B without the ceiling, or another beta, as negative controls).
+CorollaryChoice corollary_proof_choice(const TheoremConstants& k, double T);
+std::vector<CheckResult> check_corollary_proof_steps_at(const TheoremConstants& k, const std::string& witness, double T,
+                                                        const CorollaryChoice& choice);
 std::vector<ProofStepLabel> theorem_step_labels();
 std::vector<CheckResult> check_theorem_proof_steps(const TheoremConstants& k, const std::string& witness, double B,
                                                    double T);
