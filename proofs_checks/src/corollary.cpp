@@ -92,18 +92,18 @@ namespace {
 /// Why each step of the Corollary's proof holds for every input with rho < 1 and B the printed
 /// ceiling: they check the printed algebra, so a wrong exponent or number fails them.
 std::string corollary_step_why(std::size_t k) {
-  static const char* why[] = {
-      "an identity in (Delta, G, mu_F, n, T) given the proof's eta and kappa_F = G/mu_F",
-      "B >= T^{1/3}/n^{2/3} (the ceiling): holds for every T, n; fails only without the ceiling's lower bound",
-      "beta = n^{1/3}/T^{2/3}: an identity",
-      "B >= T^{1/3}/n^{2/3} and 1/(1-rho^2) <= 1/(1-rho^2)^2: holds for every rho < 1 (tight at rho = 0 with B "
-      "exact)",
-      "beta^2 = n^{2/3}/T^{4/3}: an identity printed as <=",
-      "B >= T^{1/3}/n^{2/3}: holds for every T, n",
-      "beta^3 = n/T^2: an identity",
-      "44 rho^2 + 352 <= 396 for rho <= 1; the other coefficients are sums of the printed numbers",
-      "the composition of steps 1 to collect: holds whenever they do"};
-  return why[k];
+  switch (k) {
+    case 0: return "an identity in (Delta, G, mu_F, n, T) given the proof's eta and kappa_F = G/mu_F";
+    case 1:
+      return "B >= T^{1/3}/n^{2/3} (the ceiling): holds for every T, n; fails only without the ceiling's lower bound";
+    case 2: return "beta = n^{1/3}/T^{2/3}: an identity";
+    case 3: return "B >= T^{1/3}/n^{2/3} and 1/(1-rho^2) <= 1/(1-rho^2)^2: holds for every rho < 1";
+    case 4: return "beta^2 = n^{2/3}/T^{4/3}: an identity printed as <=";
+    case 5: return "B >= T^{1/3}/n^{2/3}: holds for every T, n";
+    case 6: return "beta^3 = n/T^2: an identity";
+    case 7: return "44 rho^2 + 352 <= 396 for rho <= 1; the other coefficients are sums of the printed numbers";
+    default: return "the composition of steps 1 to collect: holds whenever they do";
+  }
 }
 }  // namespace
 
