@@ -3,8 +3,9 @@
 //   E||grad V||^2 <= (8 Delta kappa_F^3 sqrt(L^2 + Phi) + 228 nubar^2 kappa_F^2)/(nT)^{2/3}
 //     + 44 rho^2 kappa_F^2 ||gradtilde V(theta^0)||^2/((1-rho^2) nT)
 //     + 396 kappa_F^2 nubar^2 n^{2/3}/((1-rho^2)^2 T^{4/3}) + 1056 nubar^2 kappa_F^2 n/((1-rho^2)^2 T^2).
-// Two [ARITH] checks: the choices satisfy the Theorem's conditions (which the Corollary invokes),
-// and the Theorem's bound at the choices is below the Corollary's bound. Note the printed
+// Checks on constants: the choices satisfy the Theorem's conditions (which the Corollary invokes;
+// also the proof's own eta), the Theorem's bound at the choices is below the Corollary's bound,
+// and the proof's lines one by one (corollary_step_labels). Note the printed
 // statement uses sqrt(L^2 + Phi^2) in eta but sqrt(L^2 + Phi) in the bound (and the proof uses
 // sqrt(L^2 + Phi) in eta): the bound is checked as printed and with the consistent term.
 // T ranges over the threshold times 1 + 1e-9, 10, 1e3, 1e6 (the Corollary claims all T above it).
@@ -42,6 +43,13 @@ std::vector<CheckResult> check_corollary_conditions(const TheoremConstants& k, c
                                   "1632000 (L^2+Phi^2) kappa_F^2 eta^2/(n mu_F^2 (1-rho^2)^6) <= beta(T)",
                                   k.beta_min(ch.eta), ch.beta, w));
     out.push_back(check_condition("corollary: theorem conditions", "beta(T) < 1/n", ch.beta, k.beta_max(), w));
+    // The proof substitutes another eta, with sqrt(L^2 + Phi): at the threshold it is below
+    // eta_max only when Phi < 1 (eta_proof/eta_max = sqrt((L^2 + Phi^2)/(L^2 + Phi)) (T_min/T)^{1/3}).
+    const double eta_proof = corollary_proof_choice(k, T).eta;
+    out.push_back(check_condition("corollary: theorem conditions",
+                                  "eta_proof(T) < mu_F (1-rho^2)^3/(kappa_F sqrt(1632000 (L^2+Phi^2))), the proof's "
+                                  "eta with sqrt(L^2 + Phi)",
+                                  eta_proof, k.eta_max, w + ", eta_proof = " + format_value(eta_proof)));
   }
   return out;
 }

@@ -6,7 +6,8 @@
 //   lemma: FIM: step score       grad_theta log pi_theta(a|s) = [psi_1; ...; psi_n]   (from eq. pi1)
 //   lemma: FIM: step blocks      [F]_{j,l} = E[(1/H) sum_h psi_j psi_l^T]: the exact Fisher (B5,
 //                                tabular::analyze) against the enumeration with the stacked psi
-//   lemma: FIM: step linearity   E[psi_j(h) psi_l(h)^T], each h: enumeration against the DP
+//   lemma: FIM: step linearity   E of the sum over h = the sum of the E (Structural: linearity of
+//                                expectation), evaluated per h as the enumeration against the DP
 //                                marginal sum_s d_h(s) sum_a pi(a|s) psi psi^T
 //   lemma: FIM: step factor      p(tau) = p(tau^{-h}) pi(a^h|s^h), p(tau^{-h}) as printed (Structural:
 //                                a rearrangement of the factors of eq. `dist of tau`)
@@ -18,12 +19,15 @@
 //                                integral the printed line writes, pointwise in tau (against
 //                                p(tau) (S_alpha S_beta + sum_h' Hess_{alpha beta} log pi), S = sum_h psi)
 //   lemma: FIM: chain            the off-diagonal blocks of the first line, by enumeration with the
-//                                joint policy's scores, = 0 (the last line)
+//                                joint policy's scores, = 0 (the last line); and per h, line 8's
+//                                integrand summed over tau = 0 (line 9's value)
 // What the exchange step finds: p(tau^{-h}) depends on theta through the other steps' pi, so the
-// integrand of line 8 is p(tau) psi_alpha(h) psi_beta(h), not d^2 p(tau) = p(tau) S_alpha S_beta:
-// the two agree in value (both integrate to 0) but the printed differentiation does not follow for
-// H >= 2 (at H = 1 it does). The conclusion holds by another route: sum the trajectory after h out
-// (it integrates to 1 given (s^h, a^h)), then sum a_j^h: sum_{a_j} d pi_j(a_j|s) = d 1 = 0.
+// integrand of line 8 is p(tau) psi_alpha(h) psi_beta(h), not d^2 p(tau) = p(tau) S_alpha S_beta.
+// Line 8 = line 9 holds as an equation (both are 0, for each h), but not by the differentiation
+// under the integral that line 9 writes, for H >= 2 (at H = 1 it does). The step would be exact if
+// step h had its own copy of theta and the derivative were taken in that copy only, which the
+// notation d/dx^j of p(tau) does not say. The conclusion holds by another route: sum the
+// trajectory after h out (it integrates to 1 given (s^h, a^h)), then sum_{a_j} d pi_j(a_j|s) = 0.
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -239,6 +243,7 @@ struct FimEnumeration {
   const std::vector<int>& sizes;
   const PolicyTables& t;
   std::vector<double> Fen, Cj, Eh;  ///< E[(1/H) sum_h psi psi^T] stacked; the same, joint scores; per h
+  std::vector<double> L8;           ///< per h: sum_tau of line 8's integrand (cross-agent entries)
   Worst factor, exchange;
   long long N = 0;
   std::vector<double> S;  ///< sum_h joint score along the trajectory
@@ -249,6 +254,7 @@ struct FimEnumeration {
     Fen.assign(at2(t.dl, 0, t.dl), 0.0);
     Cj = Fen;
     Eh.assign(static_cast<std::size_t>(t.H) * Fen.size(), 0.0);
+    L8 = Eh;
     S.resize(static_cast<std::size_t>(t.dj));
   }
 
@@ -308,14 +314,16 @@ struct FimEnumeration {
           for (std::size_t i = 0; i < sizes.size(); ++i)
             if (i != j && i != l) lhs *= ag.pi[i][static_cast<std::size_t>(s * sizes[i] + local_action(a, sizes, i))];
         }
+        L8[static_cast<std::size_t>(h) * Fen.size() + at2(u, w, t.dl)] += lhs;
         double hs = 0;
         for (int k = 0; k < H; ++k) hs += t.hessian(v.states[k], u, w);
         const double rhs = p * (S[static_cast<std::size_t>(u)] * S[static_cast<std::size_t>(w)] + hs);
         // 4H + 4 roundings in p(tau^{-h}), 2 A_j + 8 in each complex step, H in S and in the Hessian sum.
         exchange.see(lhs, rhs, rounding_tolerance(6 * H + 2 * (Aj + Al) + 24, p * (H + 1) * (H + 1)), [&] {
-          return "h = " + std::to_string(h) + ", p(tau) = " + format_value(p) + ", coordinates (" + std::to_string(u) +
-                 ", " + std::to_string(w) + ") of agents (" + std::to_string(j + 1) + ", " + std::to_string(l + 1) +
-                 "), s^h = " + std::to_string(s) + ", a^h = " + std::to_string(a);
+          return "h = " + std::to_string(h) + ", p(tau) = " + format_value(p) +
+                 ", relative gap |lhs - rhs|/p(tau) = " + format_value(std::abs(lhs - rhs) / p) + ", coordinates (" +
+                 std::to_string(u) + ", " + std::to_string(w) + ") of agents (" + std::to_string(j + 1) + ", " +
+                 std::to_string(l + 1) + "), s^h = " + std::to_string(s) + ", a^h = " + std::to_string(a);
         });
       }
   }
@@ -338,12 +346,18 @@ void trajectory_verdicts(const ModelPoint& pt, const FimEnumeration& e, std::vec
   const double tol_dp = 8.0 * (t.H * (nnz + 8) + t.A) * tol::kUnitRoundoff;
   const double tol_en = rounding_tolerance(static_cast<double>(e.N) + 4 * t.H + 8, 1.0);
   Worst blocks, lin, chain;
+  std::vector<Worst> line8(static_cast<std::size_t>(t.H));
   const std::string where = pt.where + ", " + std::to_string(e.N) + " trajectories";
   for (int u = 0; u < t.dl; ++u)
     for (int w = 0; w < t.dl; ++w) {
       const auto at = [&] { return "entry (" + std::to_string(u) + ", " + std::to_string(w) + ")"; };
       blocks.see(Fv[at2(u, w, t.dj)], e.Fen[at2(u, w, t.dl)], tol_dp + tol_en, at);
-      if (block_of(u, e.blocks) != block_of(w, e.blocks)) chain.see(e.Cj[at2(u, w, t.dl)], 0.0, tol_en, at);
+      if (block_of(u, e.blocks) != block_of(w, e.blocks)) {
+        chain.see(e.Cj[at2(u, w, t.dl)], 0.0, tol_en, at);
+        for (int h = 0; h < t.H; ++h)  // line 8's integrand, integrated: the value of line 9 (0), each h
+          line8[static_cast<std::size_t>(h)].see(e.L8[static_cast<std::size_t>(h) * e.Fen.size() + at2(u, w, t.dl)],
+                                                 0.0, tol_en, at);
+      }
       for (int h = 0; h < t.H; ++h) {
         double m = 0;  // the DP marginal at h: sum_s d_h(s) sum_a pi(a|s) psi psi^T
         for (int s = 0; s < t.S; ++s)
@@ -356,8 +370,9 @@ void trajectory_verdicts(const ModelPoint& pt, const FimEnumeration& e, std::vec
     }
   out.push_back(
       from_worst(labels[1].label, "exact F (B5) against the enumeration with stacked per-agent scores", blocks, where));
-  out.push_back(
-      from_worst(labels[2].label, "E[psi(h) psi(h)^T] by enumeration against the DP marginal at h", lin, where));
+  out.push_back(as_structural(
+      from_worst(labels[2].label, "E[psi(h) psi(h)^T] by enumeration against the DP marginal at h", lin, where),
+      "linearity of expectation: true for every model (evaluated as the enumeration against the DP marginals)"));
   out.push_back(
       as_structural(from_worst(labels[3].label, "p(tau) against p(tau^{-h}) pi(a^h|s^h)", e.factor, where),
                     "a rearrangement of the factors of eq. dist of tau: true for every trajectory and every h"));
@@ -367,6 +382,10 @@ void trajectory_verdicts(const ModelPoint& pt, const FimEnumeration& e, std::vec
                            e.exchange, where));
   out.push_back(from_worst(labels[7].label, "the first line's off-diagonal entries (joint scores, enumeration) = 0",
                            chain, where));
+  for (int h = 0; h < t.H; ++h)
+    out.push_back(from_worst(labels[7].label,
+                             "line 8's integrand summed over tau = 0 (the value of line 9), h = " + std::to_string(h),
+                             line8[static_cast<std::size_t>(h)], where));
 }
 
 }  // namespace
@@ -387,8 +406,9 @@ std::vector<CheckResult> check_lemma_fim_steps(const ModelPoint& pt, const std::
   } catch (const InvalidInput&) {
     for (std::size_t k : {1, 2, 3, 6, 7}) {
       const auto st = lemma_fim_step_labels()[k];
-      out.push_back(not_applicable(st.label, st.reference, CheckKind::Identity,
-                                   pt.where + ": more than " + std::to_string(kMaxTrajectories) + " trajectories"));
+      auto na = not_applicable(st.label, st.reference, CheckKind::Identity,
+                               pt.where + ": more than " + std::to_string(kMaxTrajectories) + " trajectories");
+      out.push_back(k == 2 || k == 3 ? as_structural(std::move(na), "true for every model") : std::move(na));
     }
     return out;
   }

@@ -171,5 +171,33 @@ TEST(TraceTest, CorruptedBlockIsRejected) {
   EXPECT_THROW(read_trace("/nonexistent/x.trace"), InvalidInput);
 }
 
+// The reader refuses a header whose iteration blocks would exceed 2^50 bytes (they could not be
+// addressed, and the size arithmetic would overflow): at d = n = 1, H = (2^22 - 1)/3, B = 2^25 a
+// full-level block is 2^47 + 15 doubles plus the 64 of the header's allowance, just over 2^47
+// doubles: refused, naming the sizes; at B = 2^25 - 1 it is 2^22 doubles below and accepted (an
+// empty trace). Mutation 5cd60d1d (the allowance's sign) survived every other test.
+TEST(TraceTest, HeaderSizesAtTheAddressableLimitAreRefusedJustAboveIt) {
+  auto bytes = [](int B) {
+    nlohmann::json h = {
+        {"config", nlohmann::json::object()}, {"level", "full"}, {"d", 1}, {"n", 1}, {"H", 1398101}, {"B", B},
+        {"columns", trace_columns()}};
+    const std::string js = h.dump();
+    const auto len = static_cast<std::uint32_t>(js.size());
+    std::string all = "MDNPGTR1";
+    all.append(reinterpret_cast<const char*>(&len), 4);
+    return all + js;
+  };
+  try {
+    parse_trace(bytes(1 << 25), "huge.trace");
+    ADD_FAILURE() << "a header of 2^50 + 632 bytes per block was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("iteration blocks of at most 2^50 bytes"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("d, n, H, B = 1, 1, 1398101, 33554432"), std::string::npos) << e.what();
+  }
+  const auto t = parse_trace(bytes((1 << 25) - 1), "large.trace");
+  EXPECT_EQ(t.B, (1 << 25) - 1);
+  EXPECT_TRUE(t.rows.empty());
+}
+
 }  // namespace
 }  // namespace mdnpg::core

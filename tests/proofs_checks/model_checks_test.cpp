@@ -276,24 +276,28 @@ TEST(ModelChecksTest, LemmaFimProofStepsOneDoesNotFollowAtTwoStepsAndTheCoupledS
   const auto p = tiny_coop_point(cm);
   const auto steps = check_lemma_fim_steps(p, p.param->agent_blocks(), p.param->action_sizes());
   const auto labels = lemma_fim_step_labels();
-  ASSERT_EQ(steps.size(), labels.size());
-  auto by_label = [](const std::vector<CheckResult>& rs, const std::string& l) {
+  ASSERT_EQ(steps.size(), labels.size() + 2);  // the chain also per h: line 8's integral, h = 0, 1
+  auto any_fails = [](const std::vector<CheckResult>& rs, const std::string& l) {
+    bool found = false, fails = false;
     for (const auto& r : rs)
-      if (r.label == l) return r;
-    ADD_FAILURE() << "no result " << l;
-    return CheckResult{};
+      if (r.label == l) {
+        found = true;
+        fails = fails || r.verdict == Verdict::Fails;
+      }
+    EXPECT_TRUE(found) << "no result " << l;
+    return fails;
   };
-  for (const auto& l : labels) {
-    const auto r = by_label(steps, l.label);
-    if (l.label == "lemma: FIM: step exchange") {
+  for (const auto& r : steps) {
+    if (r.label == "lemma: FIM: step exchange") {
       EXPECT_EQ(r.verdict, Verdict::Fails) << r.witness;
       // The gap is O(p(tau)), not rounding: p(tau) (S_u S_w - psi_u(h) psi_w(h)) against a tolerance of u p.
       EXPECT_GT(std::abs(r.lhs - r.rhs), 1e6 * r.tolerance) << r.witness;
+      EXPECT_NE(r.witness.find("relative gap"), std::string::npos) << r.witness;
     } else {
-      EXPECT_NE(r.verdict, Verdict::Fails) << l.label << ": " << r.witness;
+      EXPECT_NE(r.verdict, Verdict::Fails) << r.label << ": " << r.equation << ": " << r.witness;
     }
-    EXPECT_EQ(r.evidence, l.label == "lemma: FIM: step factor" ? Evidence::Structural : Evidence::Independent)
-        << l.label;
+    const bool structural = r.label == "lemma: FIM: step factor" || r.label == "lemma: FIM: step linearity";
+    EXPECT_EQ(r.evidence, structural ? Evidence::Structural : Evidence::Independent) << r.label;
   }
   // At H = 1 there is no other step for p(tau^{-h}) to depend on: the exchange holds.
   tabular::CoopNavOptions c;
@@ -310,12 +314,9 @@ TEST(ModelChecksTest, LemmaFimProofStepsOneDoesNotFollowAtTwoStepsAndTheCoupledS
   const auto q = coupled_joint_softmax(cm.agent(0), cm.action_sizes(), p.theta, 1.5);
   const auto bad = check_lemma_fim_steps(q, p.param->agent_blocks(), cm.action_sizes());
   for (const char* l : {"lemma: FIM: step product", "lemma: FIM: step score", "lemma: FIM: step derivative",
-                        "lemma: FIM: step blocks", "lemma: FIM: chain"}) {
-    const auto r = by_label(bad, l);
-    EXPECT_EQ(r.verdict, Verdict::Fails) << l;
-    EXPECT_GT(std::abs(r.lhs - r.rhs), 1e-6) << l;  // by O(1), not by rounding
-  }
-  EXPECT_NE(by_label(bad, "lemma: FIM: step factor").verdict, Verdict::Fails);  // true for every policy
+                        "lemma: FIM: step blocks", "lemma: FIM: chain"})
+    EXPECT_TRUE(any_fails(bad, l)) << l;
+  EXPECT_FALSE(any_fails(bad, "lemma: FIM: step factor"));  // true for every policy
 }
 
 TEST(ModelChecksTest, LemmaFimOnTheFactoredPaperSizeModel) {

@@ -282,6 +282,13 @@ TEST(PathChecksTest, AccumulatedErrorsOutsideAndInsideTheirConditions) {
   const auto yi = check_error_accumulated_y(in, ci, false);
   EXPECT_EQ(yi[0].verdict, Verdict::Holds);
   ASSERT_EQ(yi.size(), 3u);
+  // The condition's beta < 1, at its boundary (mutation ffb22560, < to <=, survived without it):
+  // beta = 1 fails it, beta = 0.999 does not (the recorded runs are unchanged; only the option read).
+  for (double beta : {1.0, 0.999}) {
+    auto edge = in;
+    for (auto& r : edge.runs) r.options.momentum = beta;
+    EXPECT_EQ(check_error_accumulated_y(edge, ci, false)[0].verdict == Verdict::Fails, beta == 1.0) << beta;
+  }
   EXPECT_NE(yi[1].verdict, Verdict::Fails);
   // Negative control: nubar^2 and Phi understated to 0 leave A_1 = 4 rho^2/(1-rho^2) ||gradtilde V(theta^0)||^2,
   // which does not cover the sampling noise of y^1..y^T.

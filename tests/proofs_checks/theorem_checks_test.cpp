@@ -86,14 +86,19 @@ TEST(TheoremChecksTest, ConditionsGlobalFormAdmitNoStepSize) {
 TEST(TheoremChecksTest, CorollaryChoicesViolateTheTheoremsBetaCondition) {
   const auto k = simple_constants();
   const auto res = check_corollary_conditions(k, "simple");
-  ASSERT_EQ(res.size(), 12u);
-  const double g = 0.75;
-  for (std::size_t j = 0; j < res.size(); j += 3) {
+  ASSERT_EQ(res.size(), 16u);
+  const double g = 0.75, factors[] = {1 + 1e-9, 10.0, 1e3, 1e6};
+  for (std::size_t j = 0; j < res.size(); j += 4) {
     EXPECT_EQ(res[j].verdict, Verdict::Holds) << res[j].witness;  // eta < eta_max above the threshold
     EXPECT_EQ(res[j + 1].verdict, Verdict::Fails)
         << res[j].witness;  // finding: beta_min(eta)/beta = 1632000/(1-rho^2)^6
     EXPECT_NEAR(res[j + 1].ratio, 1632000.0 / std::pow(g, 6), 1e-9 * 1632000.0 / std::pow(g, 6));
     EXPECT_EQ(res[j + 2].verdict, Verdict::Holds);  // beta < 1/n once T > n^2
+    // The proof's eta (sqrt(L^2 + Phi), Phi = 4): eta_proof/eta_max = sqrt(25/13) f^{-1/3}, above 1
+    // just over the threshold (f = 1 + 1e-9), below it from f = 10 on.
+    const double f = factors[j / 4], want = std::sqrt(25.0 / 13.0) / std::cbrt(f);
+    EXPECT_NEAR(res[j + 3].ratio, want, 1e-12 * want) << res[j + 3].witness;
+    EXPECT_EQ(res[j + 3].verdict == Verdict::Fails, j == 0) << res[j + 3].witness;
   }
   // Negative control of the eta condition: below the threshold eta(T) exceeds eta_max.
   const auto ch = corollary_choice(k, 0.5 * k.corollary_T_min);
