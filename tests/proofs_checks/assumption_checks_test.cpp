@@ -3,6 +3,8 @@
 // negative control per statement (a broken premise or a wrong constant must make the check fail).
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <algorithm>
 #include <iostream>
 
@@ -90,6 +92,13 @@ TEST(AssumptionChecks, Assumption6NegativeControls) {
   EXPECT_EQ(res[1].verdict, Verdict::Fails);
   EXPECT_EQ(res[3].verdict, Verdict::Fails);  // (2,1) > 0 but (1,2) = 0: not an undirected support
   EXPECT_EQ(res[4].verdict, Verdict::NotApplicable);
+  // The sums' tolerance n u at its boundary (mutation c9a6b319, <= to <, survived without it): a
+  // 1 x 1 W = 1 - u has |sum - 1| = u = n u exactly, so it counts as doubly stochastic and the rho
+  // claim is evaluated; W = 1 - 2u is beyond the tolerance and the claim is not applicable.
+  const double u = std::numeric_limits<double>::epsilon() / 2;
+  EXPECT_NE(check_assumption_6(Eigen::MatrixXd::Constant(1, 1, 1 - u), "1 - u")[4].verdict, Verdict::NotApplicable);
+  EXPECT_EQ(check_assumption_6(Eigen::MatrixXd::Constant(1, 1, 1 - 2 * u), "1 - 2u")[4].verdict,
+            Verdict::NotApplicable);
   // A negative entry (still doubly stochastic).
   Eigen::MatrixXd neg(2, 2);
   neg << 1.25, -0.25, -0.25, 1.25;
