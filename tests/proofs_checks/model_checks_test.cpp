@@ -165,12 +165,12 @@ TEST(ModelChecksTest, NpgRangeConditionHoldsAndFailsOffTheRange) {
   EXPECT_EQ(summarize(check_npg_range(pts, shift)).violations, 3);
 }
 
-tabular::CollaborativeModel tiny_coop_model() {
+tabular::CollaborativeModel tiny_coop_model(int horizon = 2) {
   tabular::CoopNavOptions c;
   c.rows = 1;
   c.cols = 2;
   c.num_agents = 2;
-  c.horizon = 2;
+  c.horizon = horizon;
   c.seed = kSeed;
   return tabular::cooperative_navigation(c);
 }
@@ -300,13 +300,7 @@ TEST(ModelChecksTest, LemmaFimProofStepsOneDoesNotFollowAtTwoStepsAndTheCoupledS
     EXPECT_EQ(r.evidence, structural ? Evidence::Structural : Evidence::Independent) << r.label;
   }
   // At H = 1 there is no other step for p(tau^{-h}) to depend on: the exchange holds.
-  tabular::CoopNavOptions c;
-  c.rows = 1;
-  c.cols = 2;
-  c.num_agents = 2;
-  c.horizon = 1;
-  c.seed = kSeed;
-  const auto cm1 = tabular::cooperative_navigation(c);
+  const auto cm1 = tiny_coop_model(1);
   const ModelPoint p1{cm1.agent(0), cm1.parametrization(), p.theta, "tiny coop, H = 1"};
   const auto one = check_lemma_fim_steps(p1, p1.param->agent_blocks(), p1.param->action_sizes());
   EXPECT_EQ(summarize(one).violations, 0) << summarize(one).worst.witness;
