@@ -35,9 +35,12 @@ std::vector<CheckResult> check_y1(const RunInstance& r, const PaperConstants& c)
   for (const auto& [name, nu2] : choices) {
     const double rhs = n * rho2 * nu2 / B + rho2 * g2;
     // lhs and rhs are sums of O(n d) products of exact quantities (each ~1e-15 relative):
-    // tolerance 64 n d u (|lhs| + |rhs|).
-    const double tol =
-        64.0 * n * static_cast<double>(s0.exact.grad_local.rows()) * kU * (std::abs(lhs) + std::abs(rhs)) + 1e-14;
+    // 64 n d u (|lhs| + |rhs|). Where W = J/n (rho = 0) both sides vanish and what is left is the
+    // rounding of W - J/n: entries off by at most 2u, so ||W - J/n||_2 <= 2 n u and the computed
+    // lhs is at most (2 n u)^2 (||m||^2 + sum_i Var_i/B); the floor is 16 times that.
+    const double d = static_cast<double>(s0.exact.grad_local.rows());
+    const double floor = 16.0 * 4.0 * n * n * kU * kU * d * (g2 + s0.exact.agent.col(2).sum() / B);
+    const double tol = 64.0 * n * d * kU * (std::abs(lhs) + std::abs(rhs)) + floor;
     out.push_back(conditional(check_le(
         "eq Y1",
         std::string("E||y^1 - 1 ybar^1||^2 <= n rho^2 nubar^2/B + rho^2 sum_i ||grad V_i(thetabar^0)||^2, ") + name,

@@ -140,6 +140,17 @@ TEST(PathChecksTest, Y1HoldsForEveryNubarChoiceAndFailsWithAnUnderstatedRho) {
   auto bad = c;
   bad.rho = 0.5 * c.rho;
   EXPECT_GT(violations(check_y1(r, bad)), 0);
+  // The complete graph W = J/n: rho = 0 and both sides vanish (here W - J/n is exactly 0); what
+  // separates them is the derived floor 16 (2 n u)^2 (||m||^2 + sum Var/B), the rounding bound of
+  // W - J/n, not an absolute 1e-14 (which would let an lhs of 1e-14 pass at rho = 0).
+  const auto full = make_run_instance(path_models(5), Eigen::MatrixXd::Constant(5, 5, 0.2), opts(0.05, 0.2, 2, 8),
+                                      test::random_theta(3, 6), "complete graph");
+  const auto cr = check_y1(full, paper_constants(full));
+  for (const auto& x : cr) {
+    EXPECT_NE(x.verdict, Verdict::Fails) << x.witness << " lhs " << x.lhs << " rhs " << x.rhs << " tol " << x.tolerance;
+    EXPECT_LE(std::abs(x.lhs), x.tolerance) << x.lhs;
+    EXPECT_LT(x.tolerance, 1e-25);  // a rounding floor, not the 1e-14 of before
+  }
 }
 
 // ------------------------------------------------------------------ fact 1
