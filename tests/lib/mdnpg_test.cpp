@@ -51,6 +51,29 @@ TEST(MdnpgTest, AverageTrackingIdentitiesHoldAtEveryStep) {
   EXPECT_GT(worst, 1e-6);
 }
 
+// The record's step ||theta^{t+1} - theta^t||^2 against the iterates themselves (mutation 11d0a0bc,
+// a sign flipped in it, survived every other test): both are the same n d differences and squares,
+// so they agree to 2 n d u of the larger side.
+TEST(MdnpgTest, RecordedStepIsTheSquaredDistanceOfConsecutiveIterates) {
+  const auto m = tiny_multitask(3);
+  MdnpgOptions o;
+  o.iterations = 6;
+  o.step_size = 0.1;
+  o.seed = 4;
+  std::vector<Eigen::MatrixXd> thetas;
+  RunControl ctl;
+  ctl.on_iteration = [&](const IterationRecord&, const IterationState& st) { thetas.push_back(st.theta); };
+  const auto res = run_mdnpg(m, InProcessCommunicator(ring_W(3)), initial_parameters(m), o, ctl);
+  ASSERT_EQ(thetas.size(), res.records.size());
+  for (std::size_t t = 0; t + 1 < thetas.size(); ++t) {
+    const double want = (thetas[t + 1] - thetas[t]).squaredNorm();
+    EXPECT_GT(want, 0.0);
+    EXPECT_NEAR(res.records[t].step_norm2, want,
+                2.0 * static_cast<double>(thetas[t].size()) * tol::kUnitRoundoff * want)
+        << "t " << t;
+  }
+}
+
 TEST(MdnpgTest, OneAgentIsSingleAgentMomentumNpg) {
   // n = 1, W = [1]: y^{t+1} = v^t, and the iteration is theta^{t+1} = theta^t + eta H(theta^t) v^t
   // with the momentum estimator; replay it by hand with the same random stream.

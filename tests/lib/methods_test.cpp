@@ -356,6 +356,8 @@ TEST(MethodRegistry, EveryOptionIsValidatedNamingIt) {
   expect_rejected([] { validate(CommonOptions{.step_size = NAN}, "test"); }, "step-size", "NaN eta");
   expect_rejected([] { configure_method("mdnpg", {}, {{"momentum", NAN}}); }, "momentum", "NaN beta");
   expect_rejected([] { validate(CommonOptions{.threads = 257}, "test"); }, "threads", "257 threads");
+  // ... and 256, the largest count allowed, passes (mutation b4df6a14, <= to <, survived without it).
+  EXPECT_NO_THROW(validate(CommonOptions{.threads = 256}, "test"));
   // The direct calls validate with the same specs.
   expect_rejected([] { validate(MdnpgOptions{.momentum = 2}, 1); }, "momentum", "MdnpgOptions");
   expect_rejected([] { validate(PpoOptions{.num_trajectories = 0}); }, "ppo-trajectories", "PpoOptions");
