@@ -277,6 +277,8 @@ TEST(AscentChecksTest, SectionFourFacts) {
     for (int j = 0; j < 5; ++j) bad.block(3 * i, 3 * j, 3, 3).diagonal().array() -= 1.0;
   EXPECT_EQ(check_centering_norm(bad, 5, "I - J (x) I").verdict, Verdict::Fails);
   EXPECT_EQ(check_centering_norm(centering_operator(1, 3), 1, "n = 1").verdict, Verdict::NotApplicable);
+  // n = 2 is the smallest n where the norm is 1 (mutation c1a5260b, < 2 to <= 2, survived without it).
+  EXPECT_EQ(check_centering_norm(centering_operator(2, 3), 2, "n = 2").verdict, Verdict::Holds);
 }
 
 }  // namespace

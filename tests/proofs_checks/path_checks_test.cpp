@@ -199,6 +199,13 @@ TEST(PathChecksTest, ErrorYIsNotApplicableAtTheSuiteStepSizeAndHoldsInsideItsCon
   EXPECT_EQ(na[0].verdict, Verdict::NotApplicable);
   EXPECT_EQ(violations(check_error_y(r, c, true)), 0);  // informative: holds outside the condition too
   EXPECT_EQ(violations(check_y3(r, c)), 0);
+  // rho = 1 exactly (mutation ace65519, < to <=, survived without it): 1/(1-rho^2) is undefined, so
+  // even the informative evaluation outside the condition is not applicable, never a verdict.
+  auto at_one = c;
+  at_one.rho = 1.0;
+  const auto one = check_error_y(r, at_one, true);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].verdict, Verdict::NotApplicable);
   const auto e = inside_condition_ensemble(5, 2, false);
   for (const auto& ri : e.runs) {
     const auto ci = paper_constants(ri);
