@@ -69,6 +69,23 @@ TEST(ChecksTest, AverageTrackingFailsWithARowStochasticOnlyW) {
   EXPECT_EQ(summarize(check_key_eq(r)).violations, 0);  // key eq needs only W 1 = 1
 }
 
+// The mean-update identity's tolerance is 8 n u max(|theta^{t+1}|, eta |d^t|): with d^t scaled
+// to 1e-10 (the iterates rebuilt so the identity holds), a corruption of 1e-9 in theta^2 is 1e5
+// times that tolerance and fails; a scale eta/|d| (mutation 08a4177c, * to /, survived without
+// it) would have made the tolerance 1e-6 and hidden it.
+TEST(ChecksTest, AverageTrackingSeesASmallCorruptionWhenTheDirectionIsSmall) {
+  auto r = instance(ring_W(5));
+  const double eta = r.options.step_size;
+  for (std::size_t k = 0; k < r.states.size(); ++k) {
+    r.states[k].d *= 1e-10;
+    Eigen::MatrixXd& next = k + 1 < r.states.size() ? r.states[k + 1].theta : r.theta_final;
+    next = r.states[k].theta + eta * r.states[k].d;
+  }
+  EXPECT_EQ(summarize(check_average_tracking(r)).violations, 0) << summarize(check_average_tracking(r)).worst.witness;
+  r.states[2].theta(0, 0) += 1e-9;
+  EXPECT_GT(summarize(check_average_tracking(r)).violations, 0);
+}
+
 TEST(ChecksTest, WrongConstantsMakeThePathwiseBoundsFail) {
   const auto r = instance(ring_W(5), 0.2);
   auto c = paper_constants(r);
