@@ -387,6 +387,27 @@ TEST(AssumptionChecks, Lemma1iSmoothnessHoldsAndIsVacuous) {
   EXPECT_LT(hj.worst_ratio, 1e-2);  // L overestimates the curvature by more than 100x here
 }
 
+// At each iterate the statement's ||Hess V|| is the largest over the agents' copies (mutation
+// ad86ad15, max to min, survived without it: the iterate rows then read 0 and the probes alone
+// set the worst ratio). At t = 0 every copy is theta^0.
+TEST(AssumptionChecks, Lemma1iIterateRowsCarryTheLargestHessianOverTheCopies) {
+  const auto& r = run();
+  const auto c = paper_constants(r);
+  const double at0 = value_hessian_norm(r.models.mdps, *r.models.parametrization, r.theta0);
+  int rows = 0;
+  for (const auto& x : check_lemma_1_i(r, c.L, probes())) {
+    if (x.equation.find("Hess V(theta)||_2 <= L") == std::string::npos ||
+        x.witness.find("; iterate t = ") == std::string::npos)
+      continue;
+    ++rows;
+    EXPECT_GT(x.lhs, 0.0) << x.witness;
+    if (x.witness.find("; iterate t = 0 ") != std::string::npos) {
+      EXPECT_EQ(x.lhs, at0) << x.witness;
+    }
+  }
+  EXPECT_GT(rows, 1);
+}
+
 TEST(AssumptionChecks, Lemma1iNegativeControl) {
   const auto& r = run();
   const auto c = paper_constants(r);
@@ -415,6 +436,22 @@ TEST(AssumptionChecks, Lemma1iiPerTrajectoryBounds) {
   double total = 0;
   tabular::for_each_trajectory(r.models.mdps[0], p, [&](const tabular::TrajectoryVisit& v) { total += v.probability; });
   EXPECT_NEAR(total, 1.0, 1e-12);
+}
+
+// The pair (theta_0^t, theta_{n-1}^t) of two agents' copies is evaluated only where they differ:
+// at t = 0 every copy is theta^0 (nonzero here), so there is no such pair (mutation a735faf9, a
+// difference turned into a sum, survived without it and added zero-distance pairs).
+TEST(AssumptionChecks, Lemma1iiCrossAgentPairsOnlyWhereTheCopiesDiffer) {
+  const auto& r = run();
+  ASSERT_GT(Eigen::Map<const Eigen::VectorXd>(r.theta0.data(), static_cast<Eigen::Index>(r.theta0.size())).norm(), 0);
+  const auto c = paper_constants(r);
+  int at0 = 0, later = 0;
+  for (const auto& x : check_lemma_1_ii(r, c.L_g, c.C_g, probes())) {
+    at0 += x.witness.find("pair (theta_0^0, theta_4^0)") != std::string::npos;
+    later += x.witness.find("pair (theta_0^1, theta_4^1)") != std::string::npos;
+  }
+  EXPECT_EQ(at0, 0);
+  EXPECT_GT(later, 0);  // after one mixing the copies differ
 }
 
 TEST(AssumptionChecks, Lemma1iiNegativeControls) {
@@ -461,6 +498,27 @@ TEST(AssumptionChecks, Lemma2PrintedEqualityNegativeControlHoldsWhereDeltaIsZero
   EXPECT_NE(eq.witness.find("fails at 0 of"), std::string::npos) << eq.witness;
   EXPECT_EQ(lemma_2_printed_equality({}, *r.models.parametrization, c.C_omega2, "none").verdict,
             Verdict::NotApplicable);
+}
+
+// The constant of the W_seg form, by hand: H (2 H G + M) = 4 (2 * 4 * 2 + 1/2) = 66 for the tiny
+// models (H = 4, G = 2, M = 1/2); with W_seg = 0 the bound is 66 ||Delta||^2 (mutation a0139d4f,
+// + M to - M, survived without it: the bound holds either way).
+TEST(AssumptionChecks, Lemma2ConstantIsTheHandDerivedOne) {
+  const auto& r = run();
+  const auto c = paper_constants(r);
+  ASSERT_EQ(c.H, 4);
+  ASSERT_EQ(c.G, 2.0);
+  ASSERT_EQ(c.M, 0.5);
+  int rows = 0;
+  for (const auto& x : check_lemma_2(r, c, probes(), {0.5}, 8, 0.0)) {
+    if (x.equation.find("W_seg") == std::string::npos) continue;
+    ++rows;
+    const auto at = x.witness.find("||Delta||^2 = ");
+    ASSERT_NE(at, std::string::npos) << x.witness;
+    const double d2 = std::stod(x.witness.substr(at + 14));
+    EXPECT_NEAR(x.rhs, 66.0 * d2, 1e-12 * 66.0 * d2) << x.witness;
+  }
+  EXPECT_GT(rows, 0);
 }
 
 TEST(AssumptionChecks, Lemma2NegativeControl) {
