@@ -128,6 +128,16 @@ TEST(ChecksTest, ErrorXProofStepsFollowAndEachFailsWithoutItsFact) {
   bad = c;
   bad.mu_F = 2 * c.mu_F;  // eig(H) <= 1/mu_F is false: ||H - cI|| exceeds (1/mu_F - 1/G)/2
   EXPECT_GT(step(bad, "eq d: step (a)").violations, 0);
+  // rho = 1 exactly: gamma = (1-rho^2)/(2 rho^2) = 0 and 1/(1-rho^2) are undefined, so the Young
+  // chain is one NotApplicable row, never a verdict (mutation 4a6f8e93, rho^2 < 1 to <= 1, survived
+  // without it).
+  bad = c;
+  bad.rho = 1.0;
+  for (const auto& x : check_error_x_steps(r, bad))
+    if (x.label.rfind("eqErrorX: step", 0) == 0 && x.label != "eqErrorX: step update") {
+      EXPECT_EQ(x.label, "eqErrorX: step (a)");
+      EXPECT_EQ(x.verdict, Verdict::NotApplicable) << x.witness;
+    }
 }
 
 // The proof of Lemma lemma tracking step by step: every printed step follows on a paper-conforming
