@@ -138,6 +138,11 @@ TEST(ModelChecksTest, NpgOptimizationIsInconclusiveWhereKlIsAtRoundingLevel) {
     EXPECT_NE(r.witness.find("cannot tell the two quadratics apart"), std::string::npos) << r.witness;
   }
   EXPECT_GE(res[0].tolerance, 0.25);
+  // The thresholds by hand: half the distance from 1 to the other constant's ratio, |1 - 1/2|/2 for
+  // the paper's quadratic and |1 - 2|/2 for the Taylor one (mutation abfc09f3, 1 - x to 1 + x,
+  // survived without these: its 0.75 and 1.5 are also exceeded at this point).
+  EXPECT_NE(res[0].witness.find(" >= 0.25 (half-way"), std::string::npos) << res[0].witness;
+  EXPECT_NE(res[1].witness.find(" >= 0.5 (half-way"), std::string::npos) << res[1].witness;
   EXPECT_EQ(summarize(res).verdict, Verdict::Inconclusive);
 }
 
@@ -151,6 +156,14 @@ TEST(ModelChecksTest, Opti1PgStepMinimizesTheProximalProblem) {
     return th + 2 * eta * g;
   };
   EXPECT_GT(summarize(check_opti_1(pts, twice, kSeed)).violations, 0);
+  // Zero rewards at theta = 0: grad V = 0 and theta* = theta = 0, so the stationarity's scale is 0
+  // and its tolerance is the floor 1e-300 alone; the identity 0 = 0 holds there (mutation 36fd5f7d,
+  // + 1e-300 to - 1e-300, survived without it: a negative tolerance is refused by check_identity).
+  const ModelPoint zero{test::random_tiny_mdp(5, {.S = 3, .A = 2, .H = 3, .reward_scale = 0.0}),
+                        tabular::SoftmaxParametrization::tabular(3, 2), std::vector<double>(6, 0.0), "zero rewards"};
+  const auto z = check_opti_1({zero}, paper_pg_update(), kSeed);
+  EXPECT_EQ(summarize(z).violations, 0) << summarize(z).worst.witness;
+  EXPECT_EQ(z.front().lhs, 0.0);
 }
 
 TEST(ModelChecksTest, NpgRangeConditionHoldsAndFailsOffTheRange) {
