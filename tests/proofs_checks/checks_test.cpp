@@ -303,6 +303,20 @@ TEST(CheckResultTest, ConditionsHoldOrFailExactly) {
   EXPECT_EQ(check_condition("c", "", NAN, 1.0, "").verdict, Verdict::Fails);
 }
 
+// A statement's role from its label (suite.hpp): "... condition" at the end is a condition, a label
+// with "outside" is informative, anything else is a claim of the paper. The boundary cases: the
+// label "condition" itself (mutation f2ea7ae0, >= to >, survived without it), "conditions" and a
+// label shorter than the suffix.
+TEST(RegistryTest, RolesFollowTheLabelConvention) {
+  auto role = [](const std::string& l) { return role_of(Statement{l, "", CheckKind::Arithmetic, nullptr}); };
+  EXPECT_EQ(role("condition"), StatementRole::Condition);
+  EXPECT_EQ(role("Error Y: step-size condition"), StatementRole::Condition);
+  EXPECT_EQ(role("main result: conditions (global constants)"), StatementRole::Claim);
+  EXPECT_EQ(role("eq Y1"), StatementRole::Claim);
+  EXPECT_EQ(role("main result (outside its conditions)"), StatementRole::Informative);
+  EXPECT_EQ(role("tmp 4 (outside its condition)"), StatementRole::Informative);
+}
+
 TEST(RegistryTest, LabelsAreUniqueAndEveryStatementRunsOnTheQuickSuite) {
   const auto ctx = make_suite("quick", 3);
   std::set<std::string> seen;
