@@ -216,7 +216,8 @@ class Parser {
       fail(kw, key, "an MDP file (observations belong to POMDPs)");
     } else if (key == "start") {
       need_sizes(kw, "start");
-      const Token& first = t_[p_ < t_.size() ? p_ : t_.size() - 1];
+      // at(), not []: an index past the end throws instead of reading (mutation 3099d2ce).
+      const Token& first = t_.at(p_ < t_.size() ? p_ : t_.size() - 1);
       if (first.text == "uniform") {
         ++p_;
         rho0_.assign(uz(S_), 1.0 / S_);
