@@ -532,6 +532,25 @@ TEST(AssumptionChecks, Lemma2NegativeControl) {
   EXPECT_EQ(summarize(only(check_lemma_2(r, c, probes(), {20.0, 40.0}, 8), "W_seg")).violations, 0);
 }
 
+// The suites' own runs meet Assumption 2.1 (W doubly stochastic, nonnegative, on the graph's
+// support), so every check on them is inside the paper's assumptions on W: quick and default (the
+// coop-nav complete graph exists only in default; mutation c4bc5ba9, a weight of it 0.5 to 0.25,
+// survived the quick suite's tests without this).
+TEST(AssumptionChecks, EverySuiteRunsMixingMatrixMeetsAssumption6) {
+  for (const char* suite : {"quick", "default"}) {
+    const auto ctx = make_suite(suite, 0);
+    int runs = 0;
+    auto all = ctx.runs;
+    for (const auto& e : ctx.ensembles) all.insert(all.end(), e.runs.begin(), e.runs.end());
+    for (const auto& r : all) {
+      ++runs;
+      const auto s = summarize(check_assumption_6(r.W, r.description));
+      EXPECT_EQ(s.violations, 0) << suite << ": " << s.worst.witness;
+    }
+    EXPECT_GT(runs, 3) << suite;
+  }
+}
+
 // ---------------------------------------------------------------- the registry
 TEST(AssumptionChecks, GroupIsRegisteredInOrder) {
   const auto g = assumption_statements();

@@ -317,6 +317,24 @@ TEST(RegistryTest, RolesFollowTheLabelConvention) {
   EXPECT_EQ(role("tmp 4 (outside its condition)"), StatementRole::Informative);
 }
 
+// The ensembles' seeds are the documented derive_seed(seed, 1000 + k), k = 0..R-1, for the built-in
+// suite and for a user's models alike (mutation 394afe9d, 1000 - k in the user suite, survived
+// without this: no built-in output reads the user suite). R = 8 at quick.
+TEST(RegistryTest, EnsembleSeedsAreTheDocumentedOnes) {
+  core::AgentModels m;
+  for (int i = 0; i < 2; ++i)
+    m.mdps.push_back(test::random_tiny_mdp(60 + static_cast<std::uint64_t>(i), {.S = 2, .A = 2, .H = 2}));
+  m.parametrization = tabular::SoftmaxParametrization::tabular(2, 2);
+  const auto user = make_user_suite("quick", 7, m, Eigen::MatrixXd::Constant(2, 2, 0.5), "two tiny MDPs");
+  const auto builtin = make_suite("quick", 7);
+  for (const auto* ctx : {&user, &builtin}) {
+    ASSERT_EQ(ctx->ensembles.size(), 1u);
+    const auto& runs = ctx->ensembles[0].runs;
+    ASSERT_EQ(runs.size(), 8u);
+    for (std::size_t k = 0; k < runs.size(); ++k) EXPECT_EQ(runs[k].options.seed, derive_seed(7, 1000 + k)) << k;
+  }
+}
+
 TEST(RegistryTest, LabelsAreUniqueAndEveryStatementRunsOnTheQuickSuite) {
   const auto ctx = make_suite("quick", 3);
   std::set<std::string> seen;

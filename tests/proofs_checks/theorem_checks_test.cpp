@@ -211,6 +211,18 @@ TEST(TheoremChecksTest, TheoremBoundOnAnEnsemble) {
   ASSERT_EQ(in.size(), 1u);
   EXPECT_EQ(in[0].kind, CheckKind::MonteCarloInequality);
   EXPECT_EQ(in[0].verdict, Verdict::Vacuous) << in[0].witness;  // the bound is astronomically loose (ratio ~1e-12)
+  // beta exactly at beta_min(eta), the condition's closed end (read back from the witness, printed
+  // to round-trip): inside; one ulp below: outside (mutation 8e35fc09, <= to <, survived without it).
+  // beta_min depends on eta and the path's constants, not on beta, so only the option is changed.
+  const auto at = in[0].witness.find("(interval [");
+  ASSERT_NE(at, std::string::npos) << in[0].witness;
+  const double bmin = std::stod(in[0].witness.substr(at + 11));
+  for (double beta : {bmin, std::nextafter(bmin, 0.0)}) {
+    auto edge = e;
+    for (auto& r : edge.runs) r.options.momentum = beta;
+    EXPECT_EQ(check_theorem_bound(edge, "main result", true)[0].verdict == Verdict::NotApplicable, beta < bmin)
+        << beta << " against beta_min " << bmin;
+  }
   // Outside the conditions, required: not applicable.
   Ensemble out;
   out.description = "outside";
