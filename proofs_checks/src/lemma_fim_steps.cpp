@@ -108,73 +108,6 @@ std::vector<double> stacked_score(const AgentSoftmaxes& ag, int s, int a,
   return psi;
 }
 
-std::size_t block_of(int u, const std::vector<tabular::ParamBlock>& blocks) {
-  std::size_t j = 0;
-  while (j + 1 < blocks.size() && u >= blocks[j + 1].offset) ++j;
-  return j;
-}
-
-/// Steps product, score and derivative: state by state, no trajectories.
-void pointwise_steps(const ModelPoint& pt, const AgentSoftmaxes& ag, const std::vector<tabular::ParamBlock>& blocks,
-                     const std::vector<int>& sizes, int d, std::vector<CheckResult>& out) {
-  const auto pol = pt.policy();
-  const int S = pt.mdp.num_states(), A = pt.mdp.num_actions();
-  int sumA = 0;
-  for (int x : sizes) sumA += x;
-  // A joint log-sum-exp over A terms, n local ones over A_j terms, a product of n factors.
-  const double tol_p = rounding_tolerance(A + sumA + 2 * static_cast<double>(sizes.size()) + 4, 1.0);
-  double dev_p = 0, dev_s = 0, dev_d = 0;
-  std::string w_p = "all equal", w_s = w_p, w_d = w_p;
-  std::vector<double> pi(static_cast<std::size_t>(A));
-  for (int s = 0; s < S; ++s) {
-    pol.probabilities(s, pi.data());
-    for (int a = 0; a < A; ++a) {
-      double prod = 1;
-      for (std::size_t j = 0; j < sizes.size(); ++j)
-        prod *= ag.pi[j][static_cast<std::size_t>(s * sizes[j] + local_action(a, sizes, j))];
-      const std::string at = "(s, a) = (" + std::to_string(s) + ", " + std::to_string(a) + ")";
-      if (std::abs(pi[static_cast<std::size_t>(a)] - prod) > dev_p) {
-        dev_p = std::abs(pi[static_cast<std::size_t>(a)] - prod);
-        w_p = at + ": pi = " + format_value(pi[static_cast<std::size_t>(a)]) + ", product = " + format_value(prod);
-      }
-      const auto joint = pol.score(s, a);
-      const auto mine = stacked_score(ag, s, a, blocks, sizes, d);
-      for (int u = 0; u < d; ++u) {
-        const double e = std::abs(joint[static_cast<std::size_t>(u)] - mine[static_cast<std::size_t>(u)]);
-        if (e > dev_s) {
-          dev_s = e;
-          w_s = at + ", coordinate " + std::to_string(u) + ": " + format_value(joint[static_cast<std::size_t>(u)]) +
-                " against " + format_value(mine[static_cast<std::size_t>(u)]);
-        }
-        // pi_j(a_j|s) times the joint score on agent j's coordinates at state s, against d pi_j.
-        const std::size_t j = block_of(u, blocks);
-        const int Aj = sizes[j], rel = u - blocks[j].offset;
-        if (rel / Aj != s) continue;
-        const int aj = local_action(a, sizes, j), b = rel % Aj;
-        const double lhs = ag.pi[j][static_cast<std::size_t>(s * Aj + aj)] * joint[static_cast<std::size_t>(u)];
-        const double rhs = ag.dpi[j][static_cast<std::size_t>((s * Aj + aj) * Aj + b)];
-        if (std::abs(lhs - rhs) > dev_d) {
-          dev_d = std::abs(lhs - rhs);
-          w_d = at + ", agent " + std::to_string(j + 1) + ", b = " + std::to_string(b) + ": " + format_value(lhs) +
-                " against " + format_value(rhs);
-        }
-      }
-    }
-  }
-  const auto labels = lemma_fim_step_labels();
-  out.push_back(check_identity(labels[4].label, "max |pi_theta(a|s) - prod_i pi_i(a_i|s)|", dev_p, 0.0, tol_p,
-                               pt.where + "; " + w_p));
-  out.push_back(check_identity(labels[0].label, "max |joint score - stacked per-agent scores|", dev_s, 0.0, tol_p,
-                               pt.where + "; " + w_s));
-  // The complex step adds one rounding per operation of the local softmax: 2 A_j + 8.
-  out.push_back(check_identity(labels[5].label, "max |pi_j psi_j - d pi_j (complex step)|", dev_d, 0.0,
-                               tol_p + rounding_tolerance(2 * sumA + 8, 1.0), pt.where + "; " + w_d));
-}
-
-}  // namespace
-
-namespace {
-
 /// The worst of a family of pointwise comparisons, by |lhs - rhs| / tolerance.
 struct Worst {
   double ratio = -1, lhs = 0, rhs = 0, tol = 1;
@@ -199,6 +132,7 @@ std::size_t at2(int r, int c, int n) { return static_cast<std::size_t>(r) * stat
 struct PolicyTables {
   int S = 0, A = 0, H = 0, dj = 0, dl = 0;
   std::vector<double> pi, js, ss, hess;
+  std::vector<std::size_t> owner;  ///< the agent j whose block holds per-agent coordinate u
   const double* joint_score(int s, int a) const { return js.data() + at2(s * A + a, 0, dj); }
   const double* stacked(int s, int a) const { return ss.data() + at2(s * A + a, 0, dl); }
   double hessian(int s, int u, int w) const { return hess[static_cast<std::size_t>(s) * dj * dj + at2(u, w, dj)]; }
@@ -216,6 +150,8 @@ PolicyTables policy_tables(const ModelPoint& pt, const AgentSoftmaxes& ag,
   t.dl = dl;
   t.pi.resize(static_cast<std::size_t>(t.S * t.A));
   t.hess.assign(static_cast<std::size_t>(t.S) * t.dj * t.dj, 0.0);
+  for (std::size_t j = 0; j < blocks.size(); ++j)
+    t.owner.insert(t.owner.end(), static_cast<std::size_t>(blocks[j].size), j);
   for (int s = 0; s < t.S; ++s) {
     pol.probabilities(s, t.pi.data() + s * t.A);
     for (int a = 0; a < t.A; ++a) {
@@ -233,6 +169,57 @@ PolicyTables policy_tables(const ModelPoint& pt, const AgentSoftmaxes& ag,
         t.hess[static_cast<std::size_t>(s) * t.dj * t.dj + at2(sup[x], sup[y], t.dj)] = h[at2(x, y, m)];
   }
   return t;
+}
+
+/// Steps product, score and derivative: state by state, no trajectories.
+void pointwise_steps(const ModelPoint& pt, const AgentSoftmaxes& ag, const std::vector<tabular::ParamBlock>& blocks,
+                     const std::vector<int>& sizes, const PolicyTables& t, std::vector<CheckResult>& out) {
+  int sumA = 0;
+  for (int x : sizes) sumA += x;
+  // A joint log-sum-exp over A terms, n local ones over A_j terms, a product of n factors.
+  const double tol_p = rounding_tolerance(t.A + sumA + 2 * static_cast<double>(sizes.size()) + 4, 1.0);
+  double dev_p = 0, dev_s = 0, dev_d = 0;
+  std::string w_p = "all equal", w_s = w_p, w_d = w_p;
+  for (int s = 0; s < t.S; ++s)
+    for (int a = 0; a < t.A; ++a) {
+      const double pi = t.pi[static_cast<std::size_t>(s * t.A + a)];
+      double prod = 1;
+      for (std::size_t j = 0; j < sizes.size(); ++j)
+        prod *= ag.pi[j][static_cast<std::size_t>(s * sizes[j] + local_action(a, sizes, j))];
+      const auto at = [&] { return "(s, a) = (" + std::to_string(s) + ", " + std::to_string(a) + ")"; };
+      if (std::abs(pi - prod) > dev_p) {
+        dev_p = std::abs(pi - prod);
+        w_p = at() + ": pi = " + format_value(pi) + ", product = " + format_value(prod);
+      }
+      const double *joint = t.joint_score(s, a), *mine = t.stacked(s, a);
+      for (int u = 0; u < t.dl; ++u) {
+        if (std::abs(joint[u] - mine[u]) > dev_s) {
+          dev_s = std::abs(joint[u] - mine[u]);
+          w_s = at() + ", coordinate " + std::to_string(u) + ": " + format_value(joint[u]) + " against " +
+                format_value(mine[u]);
+        }
+        // pi_j(a_j|s) times the joint score on agent j's coordinates at state s, against d pi_j.
+        const std::size_t j = t.owner[static_cast<std::size_t>(u)];
+        const int Aj = sizes[j], rel = u - blocks[j].offset;
+        if (rel / Aj != s) continue;
+        const int aj = local_action(a, sizes, j), b = rel % Aj;
+        const double lhs = ag.pi[j][static_cast<std::size_t>(s * Aj + aj)] * joint[u];
+        const double rhs = ag.dpi[j][static_cast<std::size_t>((s * Aj + aj) * Aj + b)];
+        if (std::abs(lhs - rhs) > dev_d) {
+          dev_d = std::abs(lhs - rhs);
+          w_d = at() + ", agent " + std::to_string(j + 1) + ", b = " + std::to_string(b) + ": " + format_value(lhs) +
+                " against " + format_value(rhs);
+        }
+      }
+    }
+  const auto labels = lemma_fim_step_labels();
+  out.push_back(check_identity(labels[4].label, "max |pi_theta(a|s) - prod_i pi_i(a_i|s)|", dev_p, 0.0, tol_p,
+                               pt.where + "; " + w_p));
+  out.push_back(check_identity(labels[0].label, "max |joint score - stacked per-agent scores|", dev_s, 0.0, tol_p,
+                               pt.where + "; " + w_s));
+  // The complex step adds one rounding per operation of the local softmax: 2 A_j + 8.
+  out.push_back(check_identity(labels[5].label, "max |pi_j psi_j - d pi_j (complex step)|", dev_d, 0.0,
+                               tol_p + rounding_tolerance(2 * sumA + 8, 1.0), pt.where + "; " + w_d));
 }
 
 /// What one pass over the trajectories accumulates.
@@ -303,7 +290,7 @@ struct FimEnumeration {
     const double p = v.probability;
     for (int u = 0; u < t.dl; ++u)
       for (int w = 0; w < t.dl; ++w) {
-        const std::size_t j = block_of(u, blocks), l = block_of(w, blocks);
+        const std::size_t j = t.owner[static_cast<std::size_t>(u)], l = t.owner[static_cast<std::size_t>(w)];
         if (j >= l) continue;
         const int Aj = sizes[j], Al = sizes[l], ru = u - blocks[j].offset, rw = w - blocks[l].offset;
         double lhs = 0;  // d pi_j and d pi_l vanish off state s^h's coordinates
@@ -352,7 +339,7 @@ void trajectory_verdicts(const ModelPoint& pt, const FimEnumeration& e, std::vec
     for (int w = 0; w < t.dl; ++w) {
       const auto at = [&] { return "entry (" + std::to_string(u) + ", " + std::to_string(w) + ")"; };
       blocks.see(Fv[at2(u, w, t.dj)], e.Fen[at2(u, w, t.dl)], tol_dp + tol_en, at);
-      if (block_of(u, e.blocks) != block_of(w, e.blocks)) {
+      if (t.owner[static_cast<std::size_t>(u)] != t.owner[static_cast<std::size_t>(w)]) {
         chain.see(e.Cj[at2(u, w, t.dl)], 0.0, tol_en, at);
         for (int h = 0; h < t.H; ++h)  // line 8's integrand, integrated: the value of line 9 (0), each h
           line8[static_cast<std::size_t>(h)].see(e.L8[static_cast<std::size_t>(h) * e.Fen.size() + at2(u, w, t.dl)],
@@ -397,8 +384,8 @@ std::vector<CheckResult> check_lemma_fim_steps(const ModelPoint& pt, const std::
   for (const auto& b : blocks) dl += b.size;
   const auto ag = agent_softmaxes(pt.theta, pt.mdp.num_states(), blocks, sizes);
   std::vector<CheckResult> out;
-  pointwise_steps(pt, ag, blocks, sizes, dl, out);
   const auto tables = policy_tables(pt, ag, blocks, sizes, dl);
+  pointwise_steps(pt, ag, blocks, sizes, tables, out);
   FimEnumeration e(pt, ag, blocks, sizes, tables);
   try {
     tabular::for_each_trajectory(

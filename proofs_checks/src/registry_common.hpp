@@ -19,6 +19,15 @@ inline void append(std::vector<CheckResult>& all, std::vector<CheckResult> r) {
   all.insert(all.end(), r.begin(), r.end());
 }
 
+/// The results of `res` labelled `label`: one statement of a family computed together (the
+/// steps of a proof chain, a lemma and its condition).
+inline std::vector<CheckResult> only_label(std::vector<CheckResult> res, const std::string& label) {
+  std::vector<CheckResult> out;
+  for (auto& x : res)
+    if (x.label == label) out.push_back(std::move(x));
+  return out;
+}
+
 using RunCheck = std::function<std::vector<CheckResult>(const RunInstance&, const PaperConstants&)>;
 using RunProbeCheck =
     std::function<std::vector<CheckResult>(const RunInstance&, const PaperConstants&, const ProbeOptions&)>;

@@ -6,6 +6,7 @@
 
 namespace mdnpg::proofs_checks {
 using detail::on_runs;
+using detail::only_label;
 
 std::vector<Statement> consensus_statements() {
   std::vector<Statement> s = {
@@ -27,10 +28,7 @@ std::vector<Statement> consensus_statements() {
     const std::string label = step.label;
     s.push_back(on_runs(label, step.reference, step.identity ? CheckKind::Identity : CheckKind::PathwiseInequality,
                         [label](const RunInstance& r, const PaperConstants& c) {
-                          std::vector<CheckResult> mine;
-                          for (auto& x : check_error_x_steps(r, c))
-                            if (x.label == label) mine.push_back(std::move(x));
-                          return mine;
+                          return only_label(check_error_x_steps(r, c), label);
                         }));
   }
   return s;

@@ -55,6 +55,7 @@ tabular::FactoredModel paper_coop_factored(std::uint64_t seed) {
 }
 
 using detail::append;
+using detail::only_label;
 
 }  // namespace
 
@@ -143,15 +144,16 @@ std::vector<Statement> model_statements() {
   // and at H = 1 (where it does).
   for (const auto& step : lemma_fim_step_labels()) {
     const std::string label = step.label;
-    group.push_back({label, step.reference, CheckKind::Identity, [label](const SuiteContext& ctx) {
-                       std::vector<CheckResult> mine;
-                       for (int horizon : {2, 1}) {
-                         const auto p = tiny_coop(ctx.seed, horizon);
-                         for (auto& x : check_lemma_fim_steps(p, p.param->agent_blocks(), p.param->action_sizes()))
-                           if (x.label == label) mine.push_back(std::move(x));
-                       }
-                       return mine;
-                     }});
+    group.push_back(
+        {label, step.reference, CheckKind::Identity, [label](const SuiteContext& ctx) {
+           std::vector<CheckResult> mine;
+           for (int horizon : {2, 1}) {
+             const auto p = tiny_coop(ctx.seed, horizon);
+             append(mine,
+                    only_label(check_lemma_fim_steps(p, p.param->agent_blocks(), p.param->action_sizes()), label));
+           }
+           return mine;
+         }});
   }
   return group;
 }

@@ -18,6 +18,7 @@ namespace {
 using detail::append;
 using detail::on_ensembles;
 using detail::on_runs;
+using detail::only_label;
 
 // Ensembles inside the step-size conditions, built once per (seed, suite, which condition).
 const Ensemble& inside(const SuiteContext& ctx, bool theorem_condition) {
@@ -36,13 +37,6 @@ const Ensemble& inside(const SuiteContext& ctx, bool theorem_condition) {
   return it->second;
 }
 
-std::vector<CheckResult> only(std::vector<CheckResult> res, const std::string& label) {
-  std::vector<CheckResult> out;
-  for (auto& x : res)
-    if (x.label == label) out.push_back(std::move(x));
-  return out;
-}
-
 // An [MC] lemma with a step-size condition, on the suite's ensembles and on the one built inside
 // the condition; `part` selects the lemma's results or its condition's.
 Statement conditioned_mc(std::string label, std::string reference, CheckKind kind, std::string part,
@@ -51,10 +45,10 @@ Statement conditioned_mc(std::string label, std::string reference, CheckKind kin
                          bool outside) {
   return {std::move(label), std::move(reference), kind, [=](const SuiteContext& ctx) {
             std::vector<CheckResult> all;
-            for (const auto& e : ctx.ensembles) append(all, only(f(e, ensemble_constants(e), outside), part));
+            for (const auto& e : ctx.ensembles) append(all, only_label(f(e, ensemble_constants(e), outside), part));
             if (!outside) {
               const auto& e = inside(ctx, theorem_condition);
-              append(all, only(f(e, ensemble_constants(e), false), part));
+              append(all, only_label(f(e, ensemble_constants(e), false), part));
             }
             return all;
           }};
@@ -87,10 +81,7 @@ void append_proof_step_statements(std::vector<Statement>& statements) {
                                  : step.identity ? CheckKind::Identity
                                                  : CheckKind::PathwiseInequality,
                                  [label](const RunInstance& r, const PaperConstants& c) {
-                                   std::vector<CheckResult> mine;
-                                   for (auto& x : check_tracking_steps(r, c))
-                                     if (x.label == label) mine.push_back(std::move(x));
-                                   return mine;
+                                   return only_label(check_tracking_steps(r, c), label);
                                  }));
   }
   // The steps on constants of the accumulated-error proofs (accumulated_error_steps.cpp).
@@ -106,10 +97,7 @@ void append_proof_step_statements(std::vector<Statement>& statements) {
                     ? CheckKind::Identity
                     : CheckKind::Arithmetic,
                 [label](const RunInstance& r, const PaperConstants& c) {
-                  std::vector<CheckResult> mine;
-                  for (auto& x : check_accumulated_error_steps(r, c))
-                    if (x.label == label) mine.push_back(std::move(x));
-                  return mine;
+                  return only_label(check_accumulated_error_steps(r, c), label);
                 }));
 }
 }  // namespace

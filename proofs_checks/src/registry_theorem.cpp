@@ -11,6 +11,7 @@ namespace mdnpg::proofs_checks {
 namespace {
 
 using detail::append;
+using detail::only_label;
 
 /// An ensemble like `base` but at parameters inside the Theorem's conditions: eta = eta_max/2 with
 /// the path-local constants of base's first run (a larger eta moves more, so its W_omega is an
@@ -40,11 +41,10 @@ std::vector<Statement> proof_step_statements() {
     const std::string label = step.label;
     group.push_back({label, step.printed, CheckKind::Arithmetic, [label](const SuiteContext& ctx) {
                        return per_run(ctx, [&label](const RunInstance& r, const PaperConstants& c) {
-                         std::vector<CheckResult> mine;
                          const auto k = theorem_constants(c, r, delta_upper_bound(r), false);
-                         for (auto& x :
-                              check_theorem_proof_steps(k, r.description, r.options.batch_size, r.options.iterations))
-                           if (x.label == label) mine.push_back(std::move(x));
+                         auto mine = only_label(
+                             check_theorem_proof_steps(k, r.description, r.options.batch_size, r.options.iterations),
+                             label);
                          return with_evidence(std::move(mine), Evidence::Condition,
                                               "arithmetic on the constants at (eta, beta) inside the conditions");
                        });
@@ -56,11 +56,9 @@ std::vector<Statement> proof_step_statements() {
     group.push_back({label, step.reference, step.identity ? CheckKind::Identity : CheckKind::Arithmetic,
                      [label](const SuiteContext& ctx) {
                        return per_run(ctx, [&label](const RunInstance& r, const PaperConstants& c) {
-                         std::vector<CheckResult> mine;
-                         for (auto& x : check_corollary_proof_steps(
-                                  theorem_constants(c, r, delta_upper_bound(r), false), r.description))
-                           if (x.label == label) mine.push_back(std::move(x));
-                         return mine;
+                         return only_label(check_corollary_proof_steps(
+                                               theorem_constants(c, r, delta_upper_bound(r), false), r.description),
+                                           label);
                        });
                      }});
   }

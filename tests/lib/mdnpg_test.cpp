@@ -60,10 +60,10 @@ TEST(MdnpgTest, RecordedStepIsTheSquaredDistanceOfConsecutiveIterates) {
   o.iterations = 6;
   o.step_size = 0.1;
   o.seed = 4;
-  std::vector<Eigen::MatrixXd> thetas;
   RunControl ctl;
-  ctl.on_iteration = [&](const IterationRecord&, const IterationState& st) { thetas.push_back(st.theta); };
+  ctl.keep_iterates = true;
   const auto res = run_mdnpg(m, InProcessCommunicator(ring_W(3)), initial_parameters(m), o, ctl);
+  const auto& thetas = res.theta_history;
   ASSERT_EQ(thetas.size(), res.records.size());
   for (std::size_t t = 0; t + 1 < thetas.size(); ++t) {
     const double want = (thetas[t + 1] - thetas[t]).squaredNorm();

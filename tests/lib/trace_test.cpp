@@ -177,24 +177,26 @@ TEST(TraceTest, CorruptedBlockIsRejected) {
 // doubles: refused, naming the sizes; at B = 2^25 - 1 it is 2^22 doubles below and accepted (an
 // empty trace). Mutation 5cd60d1d (the allowance's sign) survived every other test.
 TEST(TraceTest, HeaderSizesAtTheAddressableLimitAreRefusedJustAboveIt) {
-  auto bytes = [](int B) {
-    nlohmann::json h = {
-        {"config", nlohmann::json::object()}, {"level", "full"}, {"d", 1}, {"n", 1}, {"H", 1398101}, {"B", B},
-        {"columns", trace_columns()}};
-    const std::string js = h.dump();
-    const auto len = static_cast<std::uint32_t>(js.size());
-    std::string all = "MDNPGTR1";
-    all.append(reinterpret_cast<const char*>(&len), 4);
-    return all + js;
+  // The writer's own header (it writes nothing else until an iteration is appended).
+  auto header_only = [](int B) {
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("mdnpg-trace-test-limit-" + std::to_string(B) + "-" + std::to_string(::getpid())))
+                                 .string();
+    { TraceWriter w(path, nlohmann::json::object(), TraceLevel::Full, 1, 1, 1398101, B); }
+    return path;
   };
+  const auto huge = header_only(1 << 25);
   try {
-    parse_trace(bytes(1 << 25), "huge.trace");
+    read_trace(huge);
     ADD_FAILURE() << "a header of 2^50 + 632 bytes per block was accepted";
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("iteration blocks of at most 2^50 bytes"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("d, n, H, B = 1, 1, 1398101, 33554432"), std::string::npos) << e.what();
   }
-  const auto t = parse_trace(bytes((1 << 25) - 1), "large.trace");
+  std::filesystem::remove(huge);
+  const auto large = header_only((1 << 25) - 1);
+  const auto t = read_trace(large);
+  std::filesystem::remove(large);
   EXPECT_EQ(t.B, (1 << 25) - 1);
   EXPECT_TRUE(t.rows.empty());
 }
